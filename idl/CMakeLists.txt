@@ -1,0 +1,25 @@
+# Every idl/*.idl becomes C++ in the build tree at build time (fastddsgen);
+# generated code never enters the source tree.
+set(EDL_IDL_FILES run body environment terrain instruments command statemachine)
+set(EDL_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${EDL_IDL_OUT}/edl_idl)
+set(EDL_IDL_SOURCES)
+foreach(name IN LISTS EDL_IDL_FILES)
+  set(outputs
+    ${EDL_IDL_OUT}/edl_idl/${name}.h ${EDL_IDL_OUT}/edl_idl/${name}.cxx
+    ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.h ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND ${FASTDDSGEN} -replace -d ${EDL_IDL_OUT}/edl_idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    COMMENT "fastddsgen ${name}.idl"
+    VERBATIM)
+  list(APPEND EDL_IDL_SOURCES ${EDL_IDL_OUT}/edl_idl/${name}.cxx ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.cxx)
+endforeach()
+
+add_library(edl_idl STATIC ${EDL_IDL_SOURCES})
+target_include_directories(edl_idl SYSTEM PUBLIC ${EDL_IDL_OUT})
+target_link_libraries(edl_idl PUBLIC fastrtps fastcdr)
+set_target_properties(edl_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Generated code is not ours: no warnings-as-errors for it.
+target_compile_options(edl_idl PRIVATE -w)
