@@ -1,0 +1,254 @@
+// Fast DDS helpers: RAII participant, typed writers and readers with checked
+// creation, QoS from the one XML profile file, and a WaitSet-based inbox that
+// waits for the samples of a given step. Nothing computes in a DDS listener:
+// listeners only record facts (a participant was lost) for the node's thread.
+#pragma once
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "edl/topics.hpp"
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace edl::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Path of the QoS profile XML: $EDL_QOS_FILE, else edl_qos.xml beside the
+// executable, else ../share/edl/edl_qos.xml. Throws DdsError if none exists.
+std::string QosProfilePath();
+// Loads the profiles once per process (thread-safe). Throws DdsError.
+void LoadQosProfiles();
+
+// Highest domain id whose ports fit the RTPS port arithmetic (DESIGN.md).
+inline constexpr int kMaxDomainId = 232;
+
+class Participant;
+
+// Records participants that disappear (lease expired or removed), by name.
+class LossListener : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  std::vector<std::string> TakeLost();
+  std::vector<std::string> Discovered();
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> lost_;
+  std::vector<std::string> discovered_;
+};
+
+// One DomainParticipant with its publisher and subscriber. Deletes every
+// entity it created on destruction.
+class Participant {
+ public:
+  Participant(int domain_id, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  int domain_id() const { return domain_id_; }
+  const std::string& name() const { return name_; }
+  LossListener& listener() { return listener_; }
+
+  // Registers the type once and returns the topic (created once per name).
+  fdds::Topic* GetTopic(const std::string& topic_name, fdds::TopicDataType* type_if_new);
+
+ private:
+  int domain_id_;
+  std::string name_;
+  LossListener listener_;
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Publisher* publisher_{nullptr};
+  fdds::Subscriber* subscriber_{nullptr};
+  std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, fdds::TypeSupport> types_;
+};
+
+// Typed writer. PubSub is the fastddsgen <T>PubSubType.
+template <class T, class PubSub>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic, const std::string& profile) : p_(&p), topic_(topic) {
+    fdds::Topic* t = p.GetTopic(topic, new PubSub());
+    writer_ = p.publisher()->create_datawriter_with_profile(t, profile);
+    if (writer_ == nullptr) {
+      throw DdsError("cannot create writer for topic " + topic + " with QoS profile " + profile);
+    }
+  }
+  ~Writer() {
+    if (writer_ != nullptr) p_->publisher()->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void Write(const T& sample) {
+    T copy = sample;  // DataWriter::write takes a non-const pointer
+    if (!writer_->write(&copy)) {
+      throw DdsError("write failed on topic " + topic_);
+    }
+  }
+  void Write(T& sample) {
+    if (!writer_->write(&sample)) {
+      throw DdsError("write failed on topic " + topic_);
+    }
+  }
+  int Matched() const {
+    fdds::PublicationMatchedStatus st;
+    writer_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  const std::string& topic() const { return topic_; }
+  fdds::DataWriter* get() const { return writer_; }
+
+ private:
+  Participant* p_;
+  std::string topic_;
+  fdds::DataWriter* writer_{nullptr};
+};
+
+// Typed reader. Its status condition (data available) can join a WaitSet.
+template <class T, class PubSub>
+class Reader {
+ public:
+  Reader(Participant& p, const std::string& topic, const std::string& profile) : p_(&p), topic_(topic) {
+    fdds::Topic* t = p.GetTopic(topic, new PubSub());
+    reader_ = p.subscriber()->create_datareader_with_profile(t, profile);
+    if (reader_ == nullptr) {
+      throw DdsError("cannot create reader for topic " + topic + " with QoS profile " + profile);
+    }
+    reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
+  }
+  ~Reader() {
+    if (reader_ != nullptr) p_->subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes every available valid sample, calling f(sample) for each; returns the count.
+  template <class F>
+  std::size_t TakeAll(F&& f) {
+    std::size_t n = 0;
+    fdds::SampleInfo info;
+    while (reader_->take_next_sample(&scratch_, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) {
+        f(scratch_);
+        ++n;
+      }
+    }
+    return n;
+  }
+  int Matched() const {
+    fdds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+  fdds::StatusCondition& condition() { return reader_->get_statuscondition(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  Participant* p_;
+  std::string topic_;
+  fdds::DataReader* reader_{nullptr};
+  T scratch_;
+};
+
+// Samples of one topic buffered by step, for a node that must read "the
+// sample of step k", never "the latest". Samples of another run are dropped.
+template <class T, class PubSub>
+class StepInbox {
+ public:
+  StepInbox(Participant& p, const std::string& topic, const std::string& profile, std::string run_id)
+      : reader_(p, topic, profile), run_id_(std::move(run_id)) {}
+
+  // Moves everything available into the buffer. Returns samples taken.
+  std::size_t Drain() {
+    return reader_.TakeAll([this](const T& s) {
+      if (s.run_id() != run_id_) {
+        ++foreign_;
+        return;
+      }
+      by_step_[s.step()].push_back(s);
+    });
+  }
+  // Samples of step k received so far (nullptr if none).
+  const std::vector<T>* At(std::uint64_t step) const {
+    auto it = by_step_.find(step);
+    return it == by_step_.end() ? nullptr : &it->second;
+  }
+  std::size_t CountAt(std::uint64_t step) const {
+    auto it = by_step_.find(step);
+    return it == by_step_.end() ? 0 : it->second.size();
+  }
+  // Forgets steps before k.
+  void EraseBefore(std::uint64_t step) { by_step_.erase(by_step_.begin(), by_step_.lower_bound(step)); }
+  std::uint64_t foreign_samples() const { return foreign_; }
+  Reader<T, PubSub>& reader() { return reader_; }
+
+ private:
+  Reader<T, PubSub> reader_;
+  std::string run_id_;
+  std::map<std::uint64_t, std::vector<T>> by_step_;
+  std::uint64_t foreign_{0};
+};
+
+// A WaitSet over the node's readers plus a guard condition to wake it from
+// another thread (shutdown). Wait() drains every registered inbox.
+class Waiter {
+ public:
+  Waiter();
+  ~Waiter();
+  Waiter(const Waiter&) = delete;
+  Waiter& operator=(const Waiter&) = delete;
+
+  // Registers a reader's condition and the function that drains it.
+  void Add(fdds::StatusCondition& condition, std::function<std::size_t()> drain);
+  template <class I>
+  void AddInbox(I& inbox) {
+    Add(inbox.reader().condition(), [&inbox] { return inbox.Drain(); });
+  }
+  // Drains, then waits until pred() holds (draining on every wake-up), the
+  // deadline passes (returns false) or Wake() is called (returns pred()).
+  bool WaitUntil(const std::function<bool()>& pred, std::chrono::steady_clock::time_point deadline);
+  void DrainAll();
+  void Wake();  // thread-safe
+  bool woken() const;
+  void ClearWake();
+
+ private:
+  fdds::WaitSet waitset_;
+  fdds::GuardCondition guard_;
+  std::vector<fdds::StatusCondition*> conditions_;
+  std::vector<std::function<std::size_t()>> drains_;
+};
+
+}  // namespace edl::dds

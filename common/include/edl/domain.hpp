@@ -1,0 +1,32 @@
+// Run isolation on one host: each concurrent run takes its own DDS domain id.
+// A run holds an exclusive advisory lock (flock) on
+// $EDL_LOCK_DIR/domain-<id>.lock (default /tmp/edl-domains) for its whole
+// life; the kernel drops the lock when the process ends, however it ends, so
+// a crashed run never leaks its domain.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace edl {
+
+class DomainLease {
+ public:
+  // Takes the first free id in [first, last]; throws std::runtime_error if none is free.
+  static DomainLease AcquireFree(int first = 1, int last = 232);
+  // Takes exactly `id`; throws if another run on this host holds it.
+  static DomainLease AcquireExactly(int id);
+  DomainLease(DomainLease&& other) noexcept;
+  DomainLease& operator=(DomainLease&&) = delete;
+  DomainLease(const DomainLease&) = delete;
+  ~DomainLease();
+  int id() const { return id_; }
+
+ private:
+  DomainLease(int id, int fd) : id_(id), fd_(fd) {}
+  static std::optional<DomainLease> TryAcquire(int id);
+  int id_;
+  int fd_;
+};
+
+}  // namespace edl

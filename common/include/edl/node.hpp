@@ -1,0 +1,154 @@
+// The lifecycle every stepped service shares (configure, step, stop):
+//   1. join the run's domain, report STARTING;
+//   2. read the RunConfig (transient-local) and Configure() from the scenario;
+//   3. wait until every reader and writer it owns is matched with the peers
+//      the wiring table (topics.hpp) gives it, then report READY;
+//   4. for each Tick k: Step(k) reads the samples of step k, publishes its
+//      outputs tagged k, then the node acknowledges k;
+//   5. on RunControl STOP/ABORT, on the loss of the orchestrator, or on
+//      SIGINT/SIGTERM: report STOPPED (or ERROR) and return.
+// A node is a class; its process main is a few lines, and `edl run
+// --single-process` hosts every node on threads of one process.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "edl/config.hpp"
+#include "edl/dds.hpp"
+#include "edl/log.hpp"
+#include "edl/time.hpp"
+#include "edl/topics.hpp"
+#include "edl_idl/run.h"
+#include "edl_idl/runPubSubTypes.h"
+#include "edl_idl/command.h"
+#include "edl_idl/commandPubSubTypes.h"
+
+namespace edl {
+
+struct NodeOptions {
+  int domain_id{0};
+  std::string run_id;
+  std::string log_file;  // empty: log to stderr
+  double startup_timeout_s{30.0};
+};
+
+// Thrown inside Step() when the run is aborted while a node waits.
+class RunAborted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ServiceNode {
+ public:
+  ServiceNode(Service service, NodeOptions options);
+  virtual ~ServiceNode();
+  ServiceNode(const ServiceNode&) = delete;
+  ServiceNode& operator=(const ServiceNode&) = delete;
+
+  // Runs the whole lifecycle on the calling thread. Returns the exit code.
+  int Run();
+  // Thread-safe: asks Run() to stop at the next opportunity.
+  void RequestStop();
+  Service service() const { return service_; }
+
+ protected:
+  // Parse this service's part of the scenario, build its models and create its
+  // readers and writers (through the helpers below).
+  virtual void Configure(const config::Node& scenario, std::uint64_t seed) = 0;
+  // Compute step k. Read inputs with WaitFor(); publish outputs tagged k.
+  // Return true to ask the run to end after this step.
+  virtual bool Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) = 0;
+  // Effort counters to report with the acknowledgement (dynamics).
+  virtual void Effort(std::uint32_t& rhs_evals, std::uint32_t& substeps) const {
+    rhs_evals = 0;
+    substeps = 0;
+  }
+
+  // Helpers for Configure(): create a step-indexed inbox / a writer and
+  // register the number of peers it must match before READY.
+  template <class T, class P>
+  std::unique_ptr<dds::StepInbox<T, P>> MakeInbox(const std::string& topic, const std::string& profile,
+                                                  int expected_writers) {
+    auto inbox = std::make_unique<dds::StepInbox<T, P>>(*participant_, topic, profile, options_.run_id);
+    waiter_->AddInbox(*inbox);
+    auto* raw = inbox.get();
+    match_checks_.push_back({topic + " (reader)", expected_writers, [raw] { return raw->reader().Matched(); }});
+    return inbox;
+  }
+  template <class T, class P>
+  std::unique_ptr<dds::Writer<T, P>> MakeWriter(const std::string& topic, const std::string& profile,
+                                                int expected_readers) {
+    auto w = std::make_unique<dds::Writer<T, P>>(*participant_, topic, profile);
+    auto* raw = w.get();
+    match_checks_.push_back({topic + " (writer)", expected_readers, [raw] { return raw->Matched(); }});
+    return w;
+  }
+
+  // Waits until pred() holds. Throws RunAborted if the run is stopped or
+  // aborted meanwhile, or after the step timeout (a lost upstream service).
+  void WaitFor(const std::function<bool()>& pred, const char* what);
+
+  // Commands that take effect at the current step k and are addressed to this
+  // service (waits until all commands the tick announced have arrived).
+  const std::vector<msg::Command>& Commands() const { return commands_now_; }
+  // Publishes a command issued at step k (effective k+1); counted in the ack.
+  void PublishCommand(msg::Command& c);
+
+  // Publishes an event on the run's timeline.
+  void PublishEvent(std::uint64_t step, SimTimeNs t, const std::string& name, const std::string& detail);
+
+  const std::string& run_id() const { return options_.run_id; }
+  spdlog::logger& log() { return *logger_; }
+  dds::Participant& participant() { return *participant_; }
+  const std::shared_ptr<SimClock>& clock() { return clock_; }
+
+ private:
+  struct MatchCheck {
+    std::string what;
+    int expected;
+    std::function<int()> matched;
+  };
+  void PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail);
+  bool StopOrAbortSeen();
+  void WaitConfig(std::string& yaml, std::uint64_t& seed);
+  void WaitMatched();
+
+  Service service_;
+  NodeOptions options_;
+  std::shared_ptr<SimClock> clock_;
+  std::shared_ptr<spdlog::logger> logger_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Waiter> waiter_;
+  std::unique_ptr<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>> status_writer_;
+  std::unique_ptr<dds::Writer<msg::StepAck, msg::StepAckPubSubType>> ack_writer_;
+  std::unique_ptr<dds::Writer<msg::Event, msg::EventPubSubType>> event_writer_;
+  std::unique_ptr<dds::Reader<msg::RunConfig, msg::RunConfigPubSubType>> config_reader_;
+  std::unique_ptr<dds::StepInbox<msg::Tick, msg::TickPubSubType>> ticks_;
+  std::unique_ptr<dds::Reader<msg::RunControl, msg::RunControlPubSubType>> control_reader_;
+  std::unique_ptr<dds::StepInbox<msg::Command, msg::CommandPubSubType>> command_inbox_;
+  std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_writer_;
+  std::vector<msg::Command> commands_now_;
+  std::uint32_t commands_issued_{0};
+  std::uint32_t events_published_{0};
+  std::uint32_t command_sequence_{0};
+  std::vector<MatchCheck> match_checks_;
+  std::atomic<bool> stop_requested_{false};
+  bool stop_seen_{false};
+  bool abort_seen_{false};
+  std::string abort_reason_;
+  std::uint32_t event_sequence_{0};
+  std::uint64_t current_step_{0};
+};
+
+// Parses the common service command line (--domain, --run-id, --log) and runs
+// the node with SIGINT/SIGTERM wired to RequestStop(). For a service's main().
+int RunServiceMain(int argc, char** argv, Service service,
+                   const std::function<std::unique_ptr<ServiceNode>(NodeOptions)>& make);
+
+}  // namespace edl

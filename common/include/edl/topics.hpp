@@ -1,0 +1,100 @@
+// The wiring of the whole simulator in one reviewable place: every topic's
+// name, type, QoS profile, publisher and subscribers. Nodes take names from
+// here (never string literals), and each node waits at start-up until every
+// reader and writer it owns is matched with the number of peers this table
+// says it must have. docs/topics.md is the human-readable copy of this table.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace edl {
+
+enum class Service : std::uint8_t {
+  kOrchestrator = 0,
+  kDynamics = 1,
+  kEnvironment = 2,
+  kTerrain = 3,
+  kInstruments = 4,
+  kStatemachine = 5,
+};
+inline constexpr int kServiceCount = 6;
+
+inline constexpr std::string_view ServiceName(Service s) {
+  switch (s) {
+    case Service::kOrchestrator: return "orchestrator";
+    case Service::kDynamics: return "dynamics";
+    case Service::kEnvironment: return "environment";
+    case Service::kTerrain: return "terrain";
+    case Service::kInstruments: return "instruments";
+    case Service::kStatemachine: return "statemachine";
+  }
+  return "unknown";
+}
+
+// The five services the orchestrator steps (it is the sixth process).
+inline constexpr Service kSteppedServices[] = {Service::kDynamics, Service::kEnvironment,
+                                               Service::kTerrain, Service::kInstruments,
+                                               Service::kStatemachine};
+
+namespace topics {
+inline constexpr char kTick[] = "edl/run/tick";
+inline constexpr char kStepAck[] = "edl/run/ack";
+inline constexpr char kRunControl[] = "edl/run/control";
+inline constexpr char kRunConfig[] = "edl/run/config";
+inline constexpr char kServiceStatus[] = "edl/service/status";
+inline constexpr char kBodyState[] = "edl/body/state";
+inline constexpr char kBodyLoads[] = "edl/body/loads";
+inline constexpr char kAtmosphere[] = "edl/environment/atmosphere";
+inline constexpr char kTerrainHeight[] = "edl/terrain/height";
+inline constexpr char kAltimeter[] = "edl/instruments/altimeter";
+inline constexpr char kCommand[] = "edl/command";
+inline constexpr char kEvent[] = "edl/event";
+inline constexpr char kMachineStatus[] = "edl/statemachine/status";
+}  // namespace topics
+
+// QoS profile names in the shipped XML file (common/qos/edl_qos.xml).
+namespace qos {
+inline constexpr char kParticipant[] = "edl_participant";
+inline constexpr char kStepWriter[] = "edl_step_writer";  // reliable, volatile, keep-last 64
+inline constexpr char kStepReader[] = "edl_step_reader";
+inline constexpr char kConfigWriter[] = "edl_config_writer";  // reliable, transient-local, keep-last 1
+inline constexpr char kConfigReader[] = "edl_config_reader";
+inline constexpr char kEventWriter[] = "edl_event_writer";  // reliable, volatile, keep-last 256
+inline constexpr char kEventReader[] = "edl_event_reader";
+}  // namespace qos
+
+struct TopicWiring {
+  std::string_view name;
+  Service publisher;
+  std::vector<Service> subscribers;
+};
+
+// Who publishes and who subscribes, for the start-up match check.
+inline const std::vector<TopicWiring>& Wiring() {
+  using S = Service;
+  static const std::vector<TopicWiring> w = {
+      {topics::kTick, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
+      {topics::kRunControl, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
+      {topics::kRunConfig, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
+      {topics::kBodyState, S::kDynamics, {S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine, S::kOrchestrator}},
+      {topics::kBodyLoads, S::kDynamics, {S::kStatemachine, S::kOrchestrator}},
+      {topics::kAtmosphere, S::kEnvironment, {S::kDynamics, S::kStatemachine, S::kOrchestrator}},
+      {topics::kTerrainHeight, S::kTerrain, {S::kInstruments, S::kStatemachine, S::kOrchestrator}},
+      {topics::kAltimeter, S::kInstruments, {S::kStatemachine, S::kOrchestrator}},
+      {topics::kCommand, S::kStatemachine, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kOrchestrator}},
+      {topics::kMachineStatus, S::kStatemachine, {S::kOrchestrator}},
+  };
+  return w;
+}
+
+// Number of subscribers the wiring gives a topic (what its writer must match).
+inline int SubscriberCount(std::string_view topic) {
+  for (const auto& t : Wiring()) {
+    if (t.name == topic) return static_cast<int>(t.subscribers.size());
+  }
+  return 0;
+}
+
+}  // namespace edl

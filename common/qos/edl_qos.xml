@@ -1,0 +1,78 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  The one QoS file of the EDL simulator (DESIGN.md: QoS in XML, not in code).
+  Why these choices (docs/architecture.md, "Step protocol and QoS"):
+  * Step data, ticks and acks: RELIABLE, VOLATILE, KEEP_LAST depth 64. In
+    lockstep no writer is ever more than two steps ahead of any reader of the
+    same instance, so 64 never overwrites an unread sample; KEEP_ALL was seen
+    to deadlock long six-process runs here (a full reliable writer history
+    blocks its writer until acknowledgements arrive) and is not used.
+  * Configuration and status: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, so a
+    late-joining service or visualiser gets the current run config / status.
+  * Commands and events: RELIABLE, VOLATILE, KEEP_LAST 256 (keyless topics; a
+    burst of events within one step stays far below that).
+  * Participant lease 1.5 s, announced every 0.25 s: a killed process is
+    noticed by its peers well within the 2 s the run allows to report it.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="edl_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <data_writer profile_name="edl_step_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="edl_step_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="edl_config_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="edl_config_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="edl_event_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="edl_event_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

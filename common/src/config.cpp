@@ -1,0 +1,461 @@
+#include "edl/config.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+namespace edl::config {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string MarkText(const YAML::Mark& m) {
+  if (m.line < 0) return "";
+  return std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+std::string Location(const std::string& file, const YAML::Mark& m) {
+  if (file.rfind("--set", 0) == 0) return file;
+  const std::string lc = MarkText(m);
+  return lc.empty() ? file : file + ":" + lc;
+}
+
+YAML::Node ParseFile(const std::string& path) {
+  if (!fs::exists(path)) throw ConfigError(path + ": file not found");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(Location(path, e.mark) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read file");
+  }
+}
+
+std::string Join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+void ResolveIncludes(YAML::Node node, const std::string& file, const std::string& path,
+                     SourceMap& sources, std::vector<std::string>& stack);
+
+YAML::Node LoadInclude(const YAML::Node& tagged, const std::string& file, const std::string& path,
+                       SourceMap& sources, std::vector<std::string>& stack) {
+  if (!tagged.IsScalar()) {
+    throw ConfigError(Location(file, tagged.Mark()) + ": " + path +
+                      ": !include takes a file name");
+  }
+  fs::path target = tagged.Scalar();
+  if (target.is_relative()) target = fs::path(file).parent_path() / target;
+  const std::string target_s = target.lexically_normal().string();
+  if (!fs::exists(target)) {
+    throw ConfigError(Location(file, tagged.Mark()) + ": " + path + ": included file '" +
+                      tagged.Scalar() + "' not found (looked for " + target_s + ")");
+  }
+  if (std::find(stack.begin(), stack.end(), target_s) != stack.end()) {
+    throw ConfigError(Location(file, tagged.Mark()) + ": " + path + ": include cycle through " +
+                      target_s);
+  }
+  YAML::Node loaded = ParseFile(target_s);
+  sources.file_of_prefix[path] = target_s;
+  stack.push_back(target_s);
+  ResolveIncludes(loaded, target_s, path, sources, stack);
+  stack.pop_back();
+  return loaded;
+}
+
+void ResolveIncludes(YAML::Node node, const std::string& file, const std::string& path,
+                     SourceMap& sources, std::vector<std::string>& stack) {
+  if (node.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Node>> replace;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      YAML::Node value = it->second;
+      if (value.Tag() == "!include") {
+        replace.emplace_back(key, LoadInclude(value, file, Join(path, key), sources, stack));
+      } else {
+        ResolveIncludes(value, file, Join(path, key), sources, stack);
+      }
+    }
+    for (auto& [k, v] : replace) node[k] = v;
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string p = path + "[" + std::to_string(i) + "]";
+      YAML::Node value = node[i];
+      if (value.Tag() == "!include") {
+        node[i] = LoadInclude(value, file, p, sources, stack);
+      } else {
+        ResolveIncludes(value, file, p, sources, stack);
+      }
+    }
+  }
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string KindOf(const YAML::Node& n) {
+  if (n.IsMap()) return "a map";
+  if (n.IsSequence()) return "a list";
+  if (n.IsNull()) return "nothing";
+  return "'" + n.Scalar() + "'";
+}
+
+}  // namespace
+
+std::string SourceMap::FileOf(const std::string& path) const {
+  std::string best;
+  std::size_t best_len = 0;
+  bool found = false;
+  for (const auto& [prefix, file] : file_of_prefix) {
+    const bool match = prefix.empty() || path == prefix ||
+                       (path.rfind(prefix, 0) == 0 && path.size() > prefix.size() &&
+                        (path[prefix.size()] == '.' || path[prefix.size()] == '['));
+    if (match && (!found || prefix.size() >= best_len)) {
+      best = file;
+      best_len = prefix.size();
+      found = true;
+    }
+  }
+  return best;
+}
+
+Document LoadFile(const std::string& path) {
+  Document doc;
+  doc.main_file = path;
+  auto sources = std::make_shared<SourceMap>();
+  sources->file_of_prefix[""] = path;
+  doc.root = ParseFile(path);
+  if (!doc.root.IsMap()) throw ConfigError(path + ": a scenario must be a YAML map at the top level");
+  std::vector<std::string> stack{fs::path(path).lexically_normal().string()};
+  ResolveIncludes(doc.root, path, "", *sources, stack);
+  doc.sources = sources;
+  return doc;
+}
+
+Document LoadText(const std::string& text, const std::string& origin) {
+  Document doc;
+  doc.main_file = origin;
+  auto sources = std::make_shared<SourceMap>();
+  sources->file_of_prefix[""] = origin;
+  try {
+    doc.root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(Location(origin, e.mark) + ": YAML syntax error: " + e.msg);
+  }
+  if (!doc.root.IsMap()) throw ConfigError(origin + ": a scenario must be a YAML map at the top level");
+  doc.sources = sources;
+  return doc;
+}
+
+void ApplyOverrides(Document& doc, const std::vector<std::string>& overrides) {
+  auto sources = std::make_shared<SourceMap>(*doc.sources);
+  for (const std::string& ov : overrides) {
+    const auto eq = ov.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw ConfigError("--set " + ov + ": expected key.path=value");
+    }
+    const std::string path = ov.substr(0, eq);
+    const std::string value_text = ov.substr(eq + 1);
+    YAML::Node value;
+    try {
+      value = YAML::Load(value_text);
+    } catch (const YAML::ParserException& e) {
+      throw ConfigError("--set " + ov + ": value is not valid YAML: " + e.msg);
+    }
+    // Walk the path: tokens are keys or [index].
+    YAML::Node cur = doc.root;
+    std::size_t i = 0;
+    std::string walked;
+    std::vector<std::function<void(YAML::Node)>> setters;
+    while (i < path.size()) {
+      if (path[i] == '[') {
+        const auto close = path.find(']', i);
+        if (close == std::string::npos) throw ConfigError("--set " + ov + ": unclosed '['");
+        const std::string idx_text = path.substr(i + 1, close - i - 1);
+        char* end = nullptr;
+        const long idx = std::strtol(idx_text.c_str(), &end, 10);
+        if (idx_text.empty() || *end != '\0' || idx < 0) {
+          throw ConfigError("--set " + ov + ": bad index '" + idx_text + "'");
+        }
+        if (!cur.IsSequence() || static_cast<std::size_t>(idx) >= cur.size()) {
+          throw ConfigError("--set " + ov + ": " + (walked.empty() ? "the scenario" : walked) +
+                            " has no element [" + idx_text + "]");
+        }
+        walked += "[" + idx_text + "]";
+        cur.reset(cur[static_cast<std::size_t>(idx)]);
+        i = close + 1;
+        if (i < path.size() && path[i] == '.') ++i;
+      } else {
+        std::size_t j = i;
+        while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
+        const std::string key = path.substr(i, j - i);
+        if (key.empty()) throw ConfigError("--set " + ov + ": empty key in path");
+        const bool last = j >= path.size();
+        if (!cur.IsMap() && !cur.IsNull()) {
+          throw ConfigError("--set " + ov + ": " + walked + " is not a map");
+        }
+        walked = Join(walked, key);
+        if (last) {
+          cur[key] = value;
+        } else {
+          if (!cur[key] || cur[key].IsNull()) cur[key] = YAML::Node(YAML::NodeType::Map);
+          YAML::Node next = cur[key];
+          cur.reset(next);
+        }
+        i = j;
+        if (i < path.size() && path[i] == '.') ++i;
+      }
+    }
+    sources->file_of_prefix[walked] = "--set " + ov;
+  }
+  doc.sources = sources;
+}
+
+std::string Emit(const Document& doc) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << doc.root;
+  return std::string(out.c_str()) + "\n";
+}
+
+// ---------------------------------------------------------------- Node
+
+Node::Node(YAML::Node node, std::shared_ptr<ReadLog> log, std::string path)
+    : node_(std::move(node)), log_(std::move(log)), path_(std::move(path)) {}
+
+std::string Node::Where() const {
+  const std::string file = log_->sources->FileOf(path_);
+  const std::string loc = Location(file, node_ ? node_.Mark() : YAML::Mark::null_mark());
+  return path_.empty() ? loc : loc + ": " + path_;
+}
+
+void Node::Fail(const std::string& message) const { throw ConfigError(Where() + ": " + message); }
+
+void Node::FailKey(const std::string& key, const std::string& message) const {
+  YAML::Node child = node_.IsMap() ? node_[key] : YAML::Node();
+  const std::string p = ChildPath(key);
+  const std::string file = log_->sources->FileOf(p);
+  const YAML::Mark mark = child ? child.Mark() : (node_ ? node_.Mark() : YAML::Mark::null_mark());
+  throw ConfigError(Location(file, mark) + ": " + p + ": " + message);
+}
+
+std::string Node::ChildPath(const std::string& key) const { return Join(path_, key); }
+
+void Node::CheckMap() const {
+  if (!node_.IsMap()) Fail("expected a map of keys, got " + KindOf(node_));
+}
+
+YAML::Node Node::Get(const std::string& key) const {
+  CheckMap();
+  log_->read[path_].insert(key);
+  return node_[key];
+}
+
+bool Node::Has(const std::string& key) const {
+  if (!node_.IsMap()) return false;
+  log_->read[path_].insert(key);
+  const YAML::Node c = node_[key];
+  return c && !c.IsNull();
+}
+
+void Node::Claim(const std::string& key) const {
+  if (node_.IsMap()) log_->read[path_].insert(key);
+}
+
+Node Node::Child(const std::string& key) const {
+  YAML::Node c = Get(key);
+  if (!c || c.IsNull()) FailKey(key, "missing required key");
+  return Node(c, log_, ChildPath(key));
+}
+
+std::optional<Node> Node::OptionalChild(const std::string& key) const {
+  if (!node_.IsMap()) {
+    if (node_ && !node_.IsNull()) Fail("expected a map of keys, got " + KindOf(node_));
+    return std::nullopt;
+  }
+  YAML::Node c = Get(key);
+  if (!c || c.IsNull()) return std::nullopt;
+  return Node(c, log_, ChildPath(key));
+}
+
+std::vector<Node> Node::Elements() const {
+  if (!node_.IsSequence()) Fail("expected a list, got " + KindOf(node_));
+  std::vector<Node> out;
+  for (std::size_t i = 0; i < node_.size(); ++i) {
+    out.emplace_back(node_[i], log_, path_ + "[" + std::to_string(i) + "]");
+  }
+  return out;
+}
+
+std::vector<Node> Node::Sequence(const std::string& key) const { return Child(key).Elements(); }
+
+std::vector<Node> Node::OptionalSequence(const std::string& key) const {
+  auto c = OptionalChild(key);
+  if (!c) return {};
+  return c->Elements();
+}
+
+double Node::AsNumber(Range range) const {
+  if (!node_.IsScalar()) Fail("expected a number, got " + KindOf(node_));
+  const std::string& s = node_.Scalar();
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0' || errno == ERANGE) {
+    Fail("expected a number, got '" + s + "'");
+  }
+  if (!std::isfinite(v)) Fail("expected a finite number, got '" + s + "'");
+  if (v < range.min || (range.min_exclusive && v == range.min)) {
+    Fail(std::string("must be ") + (range.min_exclusive ? "> " : ">= ") + FormatNumber(range.min) +
+         " (got " + s + ")");
+  }
+  if (v > range.max || (range.max_exclusive && v == range.max)) {
+    Fail(std::string("must be ") + (range.max_exclusive ? "< " : "<= ") + FormatNumber(range.max) +
+         " (got " + s + ")");
+  }
+  return v;
+}
+
+std::string Node::AsString() const {
+  if (!node_.IsScalar()) Fail("expected text, got " + KindOf(node_));
+  return node_.Scalar();
+}
+
+double Node::Number(const std::string& key, Range range) const { return Child(key).AsNumber(range); }
+
+double Node::Number(const std::string& key, double fallback, Range range) const {
+  auto c = OptionalChild(key);
+  return c ? c->AsNumber(range) : fallback;
+}
+
+std::int64_t Node::Integer(const std::string& key, std::int64_t min, std::int64_t max) const {
+  const Node c = Child(key);
+  if (!c.node_.IsScalar()) c.Fail("expected an integer, got " + KindOf(c.node_));
+  const std::string& s = c.node_.Scalar();
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE) c.Fail("expected an integer, got '" + s + "'");
+  if (v < min || v > max) {
+    c.Fail("must be between " + std::to_string(min) + " and " + std::to_string(max) + " (got " + s + ")");
+  }
+  return v;
+}
+
+std::int64_t Node::Integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                           std::int64_t max) const {
+  return Has(key) ? Integer(key, min, max) : fallback;
+}
+
+bool Node::Bool(const std::string& key) const {
+  const Node c = Child(key);
+  if (c.node_.IsScalar()) {
+    const std::string& s = c.node_.Scalar();
+    if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  }
+  c.Fail("expected true or false, got " + KindOf(c.node_));
+}
+
+bool Node::Bool(const std::string& key, bool fallback) const { return Has(key) ? Bool(key) : fallback; }
+
+std::string Node::String(const std::string& key) const { return Child(key).AsString(); }
+
+std::string Node::String(const std::string& key, const std::string& fallback) const {
+  return Has(key) ? String(key) : fallback;
+}
+
+std::string Node::OneOf(const std::string& key, const std::vector<std::string>& choices) const {
+  const Node c = Child(key);
+  const std::string v = c.AsString();
+  if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
+    std::string list;
+    for (const auto& ch : choices) list += (list.empty() ? "" : ", ") + ch;
+    c.Fail("'" + v + "' is not one of: " + list);
+  }
+  return v;
+}
+
+std::string Node::OneOf(const std::string& key, const std::vector<std::string>& choices,
+                        const std::string& fallback) const {
+  return Has(key) ? OneOf(key, choices) : fallback;
+}
+
+std::vector<double> Node::Numbers(const std::string& key, Range range) const {
+  std::vector<double> out;
+  for (const Node& e : Sequence(key)) out.push_back(e.AsNumber(range));
+  return out;
+}
+
+std::string Node::File(const std::string& key) const {
+  Node c = Child(key);
+  const std::string written = c.AsString();
+  const std::string file = log_->sources->FileOf(c.path_);
+  fs::path p = written;
+  if (p.is_relative() && file.rfind("--set", 0) != 0 && file.front() != '<') {
+    p = fs::path(file).parent_path() / p;
+  }
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec).lexically_normal();
+  if (ec || !fs::exists(abs)) {
+    c.Fail("file '" + written + "' not found (looked for " + abs.string() + ")");
+  }
+  if (fs::is_directory(abs)) c.Fail("'" + written + "' is a directory, expected a file");
+  // Rewrite the tree to the absolute path so the resolved scenario sent to
+  // services (maybe on other hosts, other working directories) is unambiguous.
+  c.node_ = abs.string();
+  return abs.string();
+}
+
+std::optional<std::string> Node::OptionalFile(const std::string& key) const {
+  if (!Has(key)) return std::nullopt;
+  return File(key);
+}
+
+void Node::Finish() const {
+  if (!node_.IsMap()) return;
+  const auto& read = log_->read[path_];
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (read.count(key)) continue;
+    std::string suggestion;
+    std::size_t best = 3;
+    for (const auto& k : read) {
+      const std::size_t d = EditDistance(key, k);
+      if (d < best) {
+        best = d;
+        suggestion = k;
+      }
+    }
+    std::string known;
+    for (const auto& k : read) known += (known.empty() ? "" : ", ") + k;
+    const std::string p = ChildPath(key);
+    const std::string file = log_->sources->FileOf(p);
+    throw ConfigError(Location(file, it->first.Mark()) + ": " + p + ": unknown key" +
+                      (suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)") +
+                      (known.empty() ? "" : "; known keys here: " + known));
+  }
+}
+
+}  // namespace edl::config

@@ -1,0 +1,163 @@
+#include "edl/dds.hpp"
+
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <unistd.h>
+
+namespace edl::dds {
+namespace fs = std::filesystem;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+fs::path ExecutableDir() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+}  // namespace
+
+std::string QosProfilePath() {
+  if (const char* env = std::getenv("EDL_QOS_FILE"); env != nullptr && *env != '\0') {
+    if (!fs::exists(env)) throw DdsError(std::string("EDL_QOS_FILE=") + env + ": file not found");
+    return env;
+  }
+  const fs::path dir = ExecutableDir();
+  for (const fs::path& p : {dir / "edl_qos.xml", dir / ".." / "share" / "edl" / "edl_qos.xml"}) {
+    if (fs::exists(p)) return p.lexically_normal().string();
+  }
+  throw DdsError("QoS profile file edl_qos.xml not found beside " + dir.string() +
+                 " (set EDL_QOS_FILE to its path)");
+}
+
+void LoadQosProfiles() {
+  static std::once_flag once;
+  static std::string error;
+  std::call_once(once, [] {
+    try {
+      const std::string path = QosProfilePath();
+      if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) !=
+          ReturnCode_t::RETCODE_OK) {
+        error = "cannot load QoS profiles from " + path;
+      }
+    } catch (const DdsError& e) {
+      error = e.what();
+    }
+  });
+  if (!error.empty()) throw DdsError(error);
+}
+
+void LossListener::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
+                                            eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  const std::string name = info.info.m_participantName.to_string();
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    lost_.push_back(name);
+  } else if (info.status == Status::DISCOVERED_PARTICIPANT) {
+    discovered_.push_back(name);
+  }
+}
+
+std::vector<std::string> LossListener::TakeLost() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  out.swap(lost_);
+  return out;
+}
+
+std::vector<std::string> LossListener::Discovered() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return discovered_;
+}
+
+Participant::Participant(int domain_id, const std::string& name) : domain_id_(domain_id), name_(name) {
+  if (domain_id < 0 || domain_id > kMaxDomainId) {
+    throw DdsError("domain id " + std::to_string(domain_id) + " out of range 0.." +
+                   std::to_string(kMaxDomainId));
+  }
+  LoadQosProfiles();
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(std::string(edl::qos::kParticipant), qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("QoS profile edl_participant missing from " + QosProfilePath());
+  }
+  qos.name(name);
+  fdds::StatusMask mask = fdds::StatusMask::none();
+  participant_ = factory->create_participant(domain_id, qos, &listener_, mask);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create DDS participant '" + name + "' on domain " + std::to_string(domain_id));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw DdsError("cannot create publisher/subscriber for participant '" + name + "'");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->set_listener(nullptr);
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TopicDataType* type_if_new) {
+  std::unique_ptr<fdds::TopicDataType> owned(type_if_new);
+  if (auto it = topics_.find(topic_name); it != topics_.end()) return it->second;
+  const std::string type_name = owned->getName();
+  auto tit = types_.find(type_name);
+  if (tit == types_.end()) {
+    fdds::TypeSupport ts(owned.release());
+    if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError("cannot register type " + type_name);
+    }
+    tit = types_.emplace(type_name, ts).first;
+  }
+  fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic " + topic_name + " of type " + type_name);
+  topics_[topic_name] = topic;
+  return topic;
+}
+
+Waiter::Waiter() { waitset_.attach_condition(guard_); }
+
+Waiter::~Waiter() {
+  for (auto* c : conditions_) waitset_.detach_condition(*c);
+  waitset_.detach_condition(guard_);
+}
+
+void Waiter::Add(fdds::StatusCondition& condition, std::function<std::size_t()> drain) {
+  if (waitset_.attach_condition(condition) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot attach a reader to the WaitSet");
+  }
+  conditions_.push_back(&condition);
+  drains_.push_back(std::move(drain));
+}
+
+void Waiter::DrainAll() {
+  for (auto& d : drains_) d();
+}
+
+bool Waiter::WaitUntil(const std::function<bool()>& pred, std::chrono::steady_clock::time_point deadline) {
+  DrainAll();
+  while (!pred()) {
+    if (guard_.get_trigger_value()) return pred();
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count();
+    fdds::ConditionSeq active;
+    const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(left / 1'000'000'000),
+                                                 static_cast<uint32_t>(left % 1'000'000'000));
+    waitset_.wait(active, timeout);
+    DrainAll();
+  }
+  return true;
+}
+
+void Waiter::Wake() { guard_.set_trigger_value(true); }
+bool Waiter::woken() const { return guard_.get_trigger_value(); }
+void Waiter::ClearWake() { guard_.set_trigger_value(false); }
+
+}  // namespace edl::dds

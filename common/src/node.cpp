@@ -1,0 +1,315 @@
+#include "edl/node.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include "edl/check.hpp"
+
+#include <csignal>
+#include <pthread.h>
+#include <thread>
+#include <unistd.h>
+
+namespace edl {
+namespace {
+
+std::string HostName() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+constexpr auto kInputTimeout = std::chrono::seconds(30);
+
+}  // namespace
+
+ServiceNode::ServiceNode(Service service, NodeOptions options)
+    : service_(service), options_(std::move(options)), clock_(std::make_shared<SimClock>()) {
+  logger_ = MakeServiceLogger(std::string(ServiceName(service_)), options_.run_id, options_.log_file, clock_);
+  participant_ = std::make_unique<dds::Participant>(options_.domain_id, "edl-" + std::string(ServiceName(service_)));
+  waiter_ = std::make_unique<dds::Waiter>();
+  status_writer_ = std::make_unique<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>>(
+      *participant_, topics::kServiceStatus, qos::kConfigWriter);
+  event_writer_ = std::make_unique<dds::Writer<msg::Event, msg::EventPubSubType>>(*participant_, topics::kEvent,
+                                                                                 qos::kEventWriter);
+  ack_writer_ = std::make_unique<dds::Writer<msg::StepAck, msg::StepAckPubSubType>>(*participant_, topics::kStepAck,
+                                                                                   qos::kStepWriter);
+  config_reader_ = std::make_unique<dds::Reader<msg::RunConfig, msg::RunConfigPubSubType>>(
+      *participant_, topics::kRunConfig, qos::kConfigReader);
+  control_reader_ = std::make_unique<dds::Reader<msg::RunControl, msg::RunControlPubSubType>>(
+      *participant_, topics::kRunControl, qos::kConfigReader);
+  ticks_ = std::make_unique<dds::StepInbox<msg::Tick, msg::TickPubSubType>>(*participant_, topics::kTick,
+                                                                           qos::kStepReader, options_.run_id);
+  waiter_->AddInbox(*ticks_);
+  waiter_->Add(control_reader_->condition(), [this] {
+    return control_reader_->TakeAll([this](const msg::RunControl& c) {
+      if (c.run_id() != options_.run_id) return;
+      if (c.command() == msg::RUN_STOP) stop_seen_ = true;
+      if (c.command() == msg::RUN_ABORT) {
+        abort_seen_ = true;
+        abort_reason_ = c.reason();
+      }
+    });
+  });
+  for (const auto& w : Wiring()) {
+    if (w.name != topics::kCommand) continue;
+    if (w.publisher == service_) {
+      command_writer_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(
+          *participant_, topics::kCommand, qos::kEventWriter);
+      auto* raw = command_writer_.get();
+      match_checks_.push_back({std::string(topics::kCommand) + " (writer)", static_cast<int>(w.subscribers.size()),
+                               [raw] { return raw->Matched(); }});
+    }
+    for (Service s : w.subscribers) {
+      if (s != service_) continue;
+      command_inbox_ = std::make_unique<dds::StepInbox<msg::Command, msg::CommandPubSubType>>(
+          *participant_, topics::kCommand, qos::kEventReader, options_.run_id);
+      waiter_->AddInbox(*command_inbox_);
+      auto* raw = command_inbox_.get();
+      match_checks_.push_back({std::string(topics::kCommand) + " (reader)", 1, [raw] { return raw->reader().Matched(); }});
+    }
+  }
+  match_checks_.push_back({std::string(topics::kTick) + " (reader)", 1, [this] { return ticks_->reader().Matched(); }});
+  match_checks_.push_back({std::string(topics::kStepAck) + " (writer)", 1, [this] { return ack_writer_->Matched(); }});
+  match_checks_.push_back({std::string(topics::kEvent) + " (writer)", 1, [this] { return event_writer_->Matched(); }});
+}
+
+ServiceNode::~ServiceNode() = default;
+
+void ServiceNode::RequestStop() {
+  stop_requested_ = true;
+  if (waiter_) waiter_->Wake();
+}
+
+void ServiceNode::PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail) {
+  msg::ServiceStatus s;
+  s.run_id(options_.run_id);
+  s.step(step);
+  s.service(static_cast<std::uint8_t>(service_));
+  s.name(std::string(ServiceName(service_)));
+  s.host(HostName());
+  s.pid(static_cast<int32_t>(::getpid()));
+  s.state(state);
+  s.detail(detail);
+  status_writer_->Write(s);
+}
+
+bool ServiceNode::StopOrAbortSeen() {
+  for (const std::string& lost : participant_->listener().TakeLost()) {
+    if (lost == "edl-orchestrator") {
+      abort_seen_ = true;
+      abort_reason_ = "lost the orchestrator";
+    }
+  }
+  return stop_requested_ || stop_seen_ || abort_seen_;
+}
+
+void ServiceNode::WaitFor(const std::function<bool()>& pred, const char* what) {
+  const auto deadline = std::chrono::steady_clock::now() + kInputTimeout;
+  const bool ok = waiter_->WaitUntil([&] { return pred() || StopOrAbortSeen(); }, deadline);
+  if (pred()) return;
+  if (abort_seen_) throw RunAborted("run aborted: " + abort_reason_);
+  if (stop_requested_ || stop_seen_) throw RunAborted("run stopped");
+  if (!ok) throw RunAborted(std::string("timed out waiting for ") + what);
+  throw RunAborted(std::string("interrupted waiting for ") + what);
+}
+
+void ServiceNode::PublishCommand(msg::Command& c) {
+  EDL_CHECK(command_writer_ != nullptr);
+  c.run_id(options_.run_id);
+  c.step(current_step_);
+  c.issued_step(current_step_);
+  c.effective_step(current_step_ + 1);
+  c.source(static_cast<std::uint8_t>(service_));
+  c.seq(command_sequence_++);
+  command_writer_->Write(c);
+  ++commands_issued_;
+}
+
+void ServiceNode::PublishEvent(std::uint64_t step, SimTimeNs t, const std::string& name,
+                               const std::string& detail) {
+  msg::Event e;
+  e.run_id(options_.run_id);
+  e.step(step);
+  e.t_ns(t);
+  e.seq(event_sequence_++);
+  e.source(static_cast<std::uint8_t>(service_));
+  e.name(name);
+  e.detail(detail);
+  event_writer_->Write(e);
+  ++events_published_;
+}
+
+void ServiceNode::WaitConfig(std::string& yaml, std::uint64_t& seed) {
+  bool have = false;
+  dds::Waiter w;
+  w.Add(config_reader_->condition(), [&] {
+    return config_reader_->TakeAll([&](const msg::RunConfig& c) {
+      if (c.run_id() != options_.run_id) return;
+      yaml = c.scenario_yaml();
+      seed = c.seed();
+      have = true;
+    });
+  });
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(options_.startup_timeout_s * 1000));
+  // Poll stop requests every 100 ms so SIGTERM during start-up is honoured.
+  while (!have && !stop_requested_) {
+    const auto next = std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+    w.WaitUntil([&] { return have; }, next);
+    if (std::chrono::steady_clock::now() >= deadline) break;
+  }
+  if (!have) throw RunAborted(stop_requested_ ? "stopped during start-up" : "no run configuration received from the orchestrator");
+}
+
+void ServiceNode::WaitMatched() {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(options_.startup_timeout_s * 1000));
+  while (true) {
+    std::string missing;
+    for (const auto& m : match_checks_) {
+      const int got = m.matched();
+      if (got < m.expected) {
+        missing += (missing.empty() ? "" : ", ") + m.what + " " + std::to_string(got) + "/" + std::to_string(m.expected);
+      }
+    }
+    if (missing.empty()) return;
+    if (StopOrAbortSeen()) throw RunAborted("stopped during start-up");
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw RunAborted("start-up timed out; unmatched: " + missing);
+    }
+    PublishStatus(msg::STATE_STARTING, 0, "waiting for peers: " + missing);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+int ServiceNode::Run() {
+  std::uint64_t k = 0;
+  try {
+    PublishStatus(msg::STATE_STARTING, 0, "");
+    std::string yaml;
+    std::uint64_t seed = 0;
+    WaitConfig(yaml, seed);
+    config::Document doc = config::LoadText(yaml, "<run config>");
+    config::Node root = config::RootOf(doc);
+    Configure(root, seed);
+    WaitMatched();
+    PublishStatus(msg::STATE_READY, 0, "");
+    log().info("ready on domain {}", options_.domain_id);
+    bool running_reported = false;
+    while (true) {
+      WaitFor([&] { return ticks_->CountAt(k) > 0; }, "the tick");
+      const msg::Tick tick = ticks_->At(k)->front();
+      ticks_->EraseBefore(k + 1);
+      if (!running_reported) {
+        PublishStatus(msg::STATE_RUNNING, k, "");
+        running_reported = true;
+      }
+      clock_->Set(tick.t_ns());
+      current_step_ = k;
+      commands_issued_ = 0;
+      events_published_ = 0;
+      commands_now_.clear();
+      if (tick.commands() > 0) {
+        if (!command_inbox_) throw std::runtime_error("tick announces commands but this service has no command reader");
+        WaitFor([&] { return k > 0 && command_inbox_->CountAt(k - 1) >= tick.commands(); }, "the commands of this step");
+        for (const auto& c : *command_inbox_->At(k - 1)) {
+          if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
+        }
+      }
+      if (command_inbox_ && k > 0) command_inbox_->EraseBefore(k);
+      const auto t0 = std::chrono::steady_clock::now();
+      msg::StepAck ack;
+      ack.run_id(options_.run_id);
+      ack.step(k);
+      ack.service(static_cast<std::uint8_t>(service_));
+      try {
+        const bool end = Step(k, tick.t_ns(), tick.dt_ns());
+        ack.status(end ? msg::ACK_END_REQUESTED : msg::ACK_OK);
+      } catch (const RunAborted&) {
+        throw;
+      } catch (const std::exception& e) {
+        ack.status(msg::ACK_ERROR);
+        ack.detail(e.what());
+        log().error("step {} failed: {}", k, e.what());
+      }
+      std::uint32_t rhs = 0, sub = 0;
+      Effort(rhs, sub);
+      ack.rhs_evals(rhs);
+      ack.substeps(sub);
+      ack.commands(commands_issued_);
+      ack.events(events_published_);
+      ack.compute_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+      ack_writer_->Write(ack);
+      if (ack.status() == msg::ACK_ERROR) {
+        PublishStatus(msg::STATE_ERROR, k, ack.detail());
+        // Wait for the orchestrator to end the run (it has our error).
+        try {
+          WaitFor([] { return false; }, "the end of the run");
+        } catch (const RunAborted&) {
+        }
+        return 1;
+      }
+      ++k;
+    }
+  } catch (const RunAborted& e) {
+    if (stop_seen_ && !abort_seen_) {
+      log().info("run stopped after step {}", k);
+      PublishStatus(msg::STATE_STOPPED, k, "");
+      return 0;
+    }
+    log().warn("{}", e.what());
+    PublishStatus(stop_requested_ ? msg::STATE_STOPPED : msg::STATE_ERROR, k, e.what());
+    return stop_requested_ ? 0 : 1;
+  } catch (const std::exception& e) {
+    log().error("{}", e.what());
+    try {
+      PublishStatus(msg::STATE_ERROR, k, e.what());
+    } catch (...) {
+    }
+    return 1;
+  }
+}
+
+int RunServiceMain(int argc, char** argv, Service service,
+                   const std::function<std::unique_ptr<ServiceNode>(NodeOptions)>& make) {
+  NodeOptions opt;
+  const std::string name = "edl-" + std::string(ServiceName(service));
+  CLI::App app{name + ": the " + std::string(ServiceName(service)) + " service of the EDL simulator"};
+  app.add_option("--domain", opt.domain_id, "DDS domain id of the run")->required()->check(CLI::Range(0, dds::kMaxDomainId));
+  app.add_option("--run-id", opt.run_id, "run id (samples of other runs are ignored)")->required();
+  app.add_option("--log", opt.log_file, "log file (default: stderr)");
+  app.add_option("--startup-timeout", opt.startup_timeout_s, "seconds to wait for configuration and peers");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  // Signals go to a dedicated thread (sigwait), never into DDS code.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::unique_ptr<ServiceNode> node;
+  try {
+    node = make(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+  std::atomic<bool> done{false};
+  std::thread signals([&] {
+    while (!done) {
+      timespec ts{0, 100'000'000};
+      const int sig = sigtimedwait(&set, nullptr, &ts);
+      if (sig == SIGINT || sig == SIGTERM) node->RequestStop();
+    }
+  });
+  const int rc = node->Run();
+  done = true;
+  signals.join();
+  node.reset();
+  return rc;
+}
+
+}  // namespace edl

@@ -1,0 +1,72 @@
+#include "edl/scenario.hpp"
+
+#include <set>
+
+namespace edl {
+
+PlanetParams ParsePlanet(const config::Node& root) {
+  PlanetParams p;
+  const auto node = root.OptionalChild("planet");
+  if (!node) return p;  // Mars by default
+  const std::string preset = node->OneOf("preset", {"mars", "earth"}, "mars");
+  if (preset == "earth") {
+    // WGS-84 (NIMA TR8350.2); mean radius of the NESC round-Earth check cases.
+    p.name = "earth";
+    p.gm = 3.986004418e14;
+    p.equatorial_radius = 6378137.0;
+    p.polar_radius = 6378137.0 * (1.0 - 1.0 / 298.257223563);
+    p.reference_radius = 6371007.18;
+    p.rotation_rate = 7.292115e-5;
+    p.j2 = 1.08262982e-3;
+  }
+  p.gm = node->Number("gm_m3ps2", p.gm, config::kPositive);
+  p.reference_radius = node->Number("reference_radius_m", p.reference_radius, config::kPositive);
+  p.rotation_rate = node->Number("rotation_rate_radps", p.rotation_rate, {-1.0, 1.0});
+  node->Finish();
+  return p;
+}
+
+TimeParams ParseTime(const config::Node& root) {
+  TimeParams t;
+  const auto node = root.Child("time");
+  const double dt = node.Number("dt_s", {1e-6, 10.0});
+  t.dt = FromSeconds(dt);
+  t.max_time = FromSeconds(node.Number("max_time_s", {0.0, 1e7, true, false}));
+  node.Finish();
+  return t;
+}
+
+std::vector<BodyInfo> ListBodies(const config::Node& root) {
+  std::vector<BodyInfo> out;
+  std::set<std::string> names;
+  std::uint32_t id = 1;
+  for (const config::Node& b : root.Child("vehicle").Sequence("bodies")) {
+    const std::string name = b.String("name");
+    if (name.empty()) b.FailKey("name", "must not be empty");
+    if (!names.insert(name).second) b.FailKey("name", "duplicate body name '" + name + "'");
+    out.push_back({id++, name});
+  }
+  if (out.empty()) root.Child("vehicle").FailKey("bodies", "at least one body is required");
+  return out;
+}
+
+Kinematics ComputeKinematics(const Vec3& p_N, const Vec3& v_N, double t, const PlanetParams& planet) {
+  Kinematics k;
+  const Mat3 R_NP = RotationNP(planet.rotation_rate * t);
+  const Mat3 R_PN = R_NP.transpose();
+  const Vec3 w_N(0.0, 0.0, planet.rotation_rate);
+  k.p_P = R_PN * p_N;
+  k.v_P = R_PN * (v_N - w_N.cross(p_N));
+  const Spherical s = ToSpherical(k.p_P);
+  k.lat = s.lat;
+  k.lon = s.lon;
+  k.alt = s.radius - planet.reference_radius;
+  k.v_rel = k.v_P.norm();
+  const Vec3 v_L = RotationPL(s.lat, s.lon).transpose() * k.v_P;
+  const PathAngles a = ToPathAngles(v_L);
+  k.fpa = a.fpa;
+  k.azimuth = a.azimuth;
+  return k;
+}
+
+}  // namespace edl

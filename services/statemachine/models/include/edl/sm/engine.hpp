@@ -1,0 +1,225 @@
+// Concurrent state machine engine for the EDL flight sequence.
+//
+// Several machines run side by side; each is in exactly one state at a time.
+// Guards are expressions (expression.hpp) over these variables:
+//   <telemetry name>      the telemetry value given to Step(), by position
+//   t                     [s] simulation time of the current step
+//   time_in_state         [s] t minus the time the machine entered its active
+//                         state (per machine: the guard's own machine)
+//   flag.NAME             0/1, set by kSetFlag / cleared by kClearFlag of any
+//                         machine; NAME must appear as some action's target
+//   timer.NAME            [s] t minus the t of the last kStartTimer NAME;
+//                         kTimerNotStarted (1e300, finite) if never started.
+//                         Beware: `timer.x > 5` is TRUE before the timer
+//                         starts; combine with timer.NAME.started.
+//   timer.NAME.started    0/1, whether timer NAME was ever started
+//   state.MACHINE.STATE   1 if MACHINE's active state is STATE, else 0
+//   fn.NAME               0/1 from a guard function registered in
+//                         EngineOptions, called when the guard is evaluated
+//
+// Step(k, t, telemetry) order (fixed, deterministic):
+//  1. A snapshot of all variables is taken: telemetry, t, time_in_state,
+//     flags, timers and state.* as they were at the end of step k-1.
+//  2. Machines are processed in configuration order. Every machine reads the
+//     SAME snapshot: a flag set, a timer started or a state entered by one
+//     machine during step k is visible to every machine (itself included)
+//     only from step k+1. The result does not depend on machine order
+//     (except the order of items in StepResult lists and flag writes: for
+//     one flag set and cleared in the same step, the later machine wins).
+//  3. A machine that has not started yet enters its initial state: an event
+//     from "[initial]" is logged and the entry actions run. That is the
+//     machine's one transition for this step.
+//  4. A stopped machine (in a terminal state) does nothing.
+//  5. Otherwise the active state's transitions are tried in listed order; the
+//     first whose guard is true fires and later guards are NOT evaluated (so
+//     their fn.* guards are not called). An empty guard is always true.
+//     Firing: transition event, exit actions of the old state, transition
+//     actions, entry actions of the new state (a self-transition exits and
+//     re-enters, resetting time_in_state). At most ONE transition per machine
+//     per step: a cycle of always-true transitions advances one transition
+//     per step and never loops within a step.
+//  6. If no transition fires, the state's `during` actions run.
+//  7. Entering a terminal state runs its entry actions, then the machine
+//     stops evaluating for good.
+//  8. Flag and timer writes are applied in execution order, then state.*.
+// Actions within a list run in listed order. Commands issued at step k carry
+// issued_step = k and effective_step = k + 1.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace edl::sm {
+
+// Invalid configuration (at construction) or invalid Step() input.
+class EngineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Action {
+  enum Kind { kCommand, kSetFlag, kClearFlag, kStartTimer, kLogEvent, kEndRun, kCall };
+  Kind kind = kCommand;
+  std::string command;  // kCommand: command name ("deploy", "separate", "set_step");
+                        // kCall: name of a registered action function
+  std::string target;   // kCommand: what it acts on (may be empty);
+                        // kSetFlag/kClearFlag: flag name; kStartTimer: timer name
+  double value = 0.0;   // kCommand: numeric argument
+  std::string text;     // kLogEvent: event text; kEndRun: reason
+};
+
+struct Transition {
+  std::string to;
+  std::string guard;  // expression text; empty = always true
+  std::vector<Action> actions;
+};
+
+struct State {
+  std::string name;
+  std::vector<Action> on_entry;
+  std::vector<Action> during;
+  std::vector<Action> on_exit;
+  std::vector<Transition> transitions;  // tried in this order; must be empty if terminal
+  bool terminal = false;
+};
+
+struct MachineConfig {
+  std::string name;
+  std::string initial;
+  std::vector<State> states;
+};
+
+struct Command {
+  std::string machine;  // issuing machine
+  std::string command;
+  std::string target;
+  double value = 0.0;
+  std::uint64_t issued_step = 0;
+  std::uint64_t effective_step = 0;  // issued_step + 1
+  double t = 0.0;                    // [s] time of the issuing step
+};
+
+struct Event {
+  enum Kind { kTransition, kLog };
+  Kind kind = kTransition;
+  std::string machine;
+  std::string from;  // "[initial]" for the initial entry
+  std::string to;    // kLog: from == to == the state whose actions ran, except
+                     // transition actions: the transition's from/to
+  double t = 0.0;
+  std::uint64_t step = 0;
+  std::string text;  // kTransition: the guard text; kLog: the logged text
+};
+
+struct MachineStatus {
+  std::string machine;
+  std::string state;           // active state after this step
+  double time_in_state = 0.0;  // [s] after this step (0 if entered now)
+  bool stopped = false;        // in a terminal state
+};
+
+struct StepResult {
+  std::uint64_t step = 0;
+  double t = 0.0;
+  std::vector<Command> commands;  // in execution order
+  std::vector<Event> events;      // in execution order
+  bool end_run_requested = false;
+  std::string end_run_reason;  // "machine 'M', state 'S': text" of the first kEndRun
+  std::vector<MachineStatus> machines;  // configuration order
+  bool all_stopped = false;             // every machine is in a terminal state
+};
+
+// Given to a registered guard function (fn.NAME).
+struct GuardContext {
+  std::uint64_t step = 0;
+  double t = 0.0;
+  std::string_view machine;
+  std::string_view state;
+  double time_in_state = 0.0;
+  std::span<const double> telemetry;  // in telemetry_names order
+};
+
+// Given to a registered action function (Action::kCall).
+class ActionContext {
+ public:
+  std::uint64_t step = 0;
+  double t = 0.0;
+  std::string_view machine;
+  std::string_view state;  // state owning the action list (source state for transition actions)
+  std::span<const double> telemetry;
+  const Action* action = nullptr;  // the kCall action being run
+
+  void IssueCommand(std::string command, std::string target, double value);
+  void LogEvent(std::string text);
+  void RequestEndRun(std::string reason);
+
+ private:
+  friend class Engine;
+  struct Sink;
+  Sink* sink_ = nullptr;
+};
+
+using GuardFn = std::function<bool(const GuardContext&)>;
+using ActionFn = std::function<void(ActionContext&)>;
+
+// Functions callable from configurations. Names are identifiers; registering
+// a name twice throws EngineError.
+struct EngineOptions {
+  EngineOptions& RegisterGuard(std::string name, GuardFn fn);
+  EngineOptions& RegisterAction(std::string name, ActionFn fn);
+
+  std::map<std::string, GuardFn, std::less<>> guards;
+  std::map<std::string, ActionFn, std::less<>> actions;
+};
+
+class Engine {
+ public:
+  static constexpr double kTimerNotStarted = 1e300;  // [s] value of timer.NAME before start
+  static constexpr std::string_view kInitialPseudoState = "[initial]";
+
+  // Validates everything; throws EngineError naming machine, state,
+  // transition (1-based index) and guard column. Rejected: no machines,
+  // empty/duplicate/non-identifier machine or state names, missing or unknown
+  // initial, unknown transition target, transitions out of a terminal state,
+  // guard parse errors and unknown guard names, actions lacking their
+  // command/flag/timer name, kCall of an unregistered function, duplicate or
+  // reserved telemetry names (t, time_in_state, flag.*, timer.*, state.*, fn.*).
+  Engine(std::vector<MachineConfig> machines, std::vector<std::string> telemetry_names,
+         EngineOptions options = {});
+  ~Engine();
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Throws EngineError if telemetry.size() != telemetry_names.size(), t is
+  // not finite, or step/t do not increase (step strictly, t non-strictly).
+  StepResult Step(std::uint64_t step, double t, const std::vector<double>& telemetry);
+
+  // Active state per machine in configuration order ("" before the first Step).
+  std::vector<std::string> ActiveStates() const;
+
+  // Graphviz: one cluster per machine; states are rounded boxes, terminal
+  // states plain boxes, the initial pseudo-state a diamond; edges labelled
+  // "[i] guard"; states named in active_states_per_machine (configuration
+  // order, may be shorter, "" = none) are filled green. Throws EngineError
+  // for an unknown state name or too many entries.
+  std::string ToDot(const std::vector<std::string>& active_states_per_machine) const;
+
+  const std::vector<MachineConfig>& machines() const;
+  // Name of each variable slot (for diagnostics).
+  const std::vector<std::string>& variable_names() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace edl::sm

@@ -1,0 +1,590 @@
+#include "edl/sm/engine.hpp"
+
+#include <cmath>
+#include <optional>
+#include <set>
+#include <utility>
+
+#include "edl/sm/expression.hpp"
+
+namespace edl::sm {
+
+namespace {
+
+bool IsIdentifier(std::string_view s) {
+  if (s.empty()) return false;
+  const auto start = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  if (!start(s[0])) return false;
+  for (char c : s) {
+    if (!start(c) && !(c >= '0' && c <= '9')) return false;
+  }
+  return !(s == "and" || s == "or" || s == "not" || s == "true" || s == "false");
+}
+
+// A name an expression can spell: identifiers joined by dots.
+bool IsDottedName(std::string_view s) {
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t dot = s.find('.', begin);
+    const std::string_view part =
+        s.substr(begin, dot == std::string_view::npos ? std::string_view::npos : dot - begin);
+    if (!IsIdentifier(part)) return false;
+    if (dot == std::string_view::npos) return true;
+    begin = dot + 1;
+  }
+}
+
+// (append, not operator+: GCC 12 -O3 raises a false -Wrestrict on "x" + string)
+std::string Q(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  out.append(s);
+  out.push_back('\'');
+  return out;
+}
+
+std::string DotEscape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- options
+
+EngineOptions& EngineOptions::RegisterGuard(std::string name, GuardFn fn) {
+  if (!IsIdentifier(name)) throw EngineError("guard function name " + Q(name) + " is not an identifier");
+  if (!fn) throw EngineError("guard function " + Q(name) + " is empty");
+  const std::string copy = name;
+  if (!guards.emplace(std::move(name), std::move(fn)).second) {
+    throw EngineError("guard function " + Q(copy) + " is registered twice");
+  }
+  return *this;
+}
+
+EngineOptions& EngineOptions::RegisterAction(std::string name, ActionFn fn) {
+  if (!IsIdentifier(name)) throw EngineError("action function name " + Q(name) + " is not an identifier");
+  if (!fn) throw EngineError("action function " + Q(name) + " is empty");
+  const std::string copy = name;
+  if (!actions.emplace(std::move(name), std::move(fn)).second) {
+    throw EngineError("action function " + Q(copy) + " is registered twice");
+  }
+  return *this;
+}
+
+// ---------------------------------------------------------------- action context
+
+struct ActionContext::Sink {
+  StepResult* result;
+  std::string_view from;
+  std::string_view to;
+};
+
+void ActionContext::IssueCommand(std::string command, std::string target, double value) {
+  Command c;
+  c.machine = std::string(machine);
+  c.command = std::move(command);
+  c.target = std::move(target);
+  c.value = value;
+  c.issued_step = step;
+  c.effective_step = step + 1;
+  c.t = t;
+  sink_->result->commands.push_back(std::move(c));
+}
+
+void ActionContext::LogEvent(std::string text) {
+  Event e;
+  e.kind = Event::kLog;
+  e.machine = std::string(machine);
+  e.from = std::string(sink_->from);
+  e.to = std::string(sink_->to);
+  e.t = t;
+  e.step = step;
+  e.text = std::move(text);
+  sink_->result->events.push_back(std::move(e));
+}
+
+void ActionContext::RequestEndRun(std::string reason) {
+  StepResult& r = *sink_->result;
+  if (!r.end_run_requested) {
+    r.end_run_requested = true;
+    r.end_run_reason = "machine " + Q(machine) + ", state " + Q(state) + ": " + reason;
+  }
+}
+
+// ---------------------------------------------------------------- engine
+
+struct Engine::Impl {
+  struct CAction {
+    const Action* cfg = nullptr;
+    std::size_t slot = 0;  // flag slot, or timer index
+    const ActionFn* fn = nullptr;
+  };
+  struct CGuard {
+    std::optional<Expression> expr;  // empty = always true
+    std::vector<std::pair<std::size_t, const GuardFn*>> fns;
+  };
+  struct CTransition {
+    std::size_t to = 0;
+    CGuard guard;
+    std::vector<CAction> actions;
+  };
+  struct CState {
+    std::vector<CAction> entry, during, exit;
+    std::vector<CTransition> transitions;
+    std::size_t slot = 0;  // state.MACHINE.STATE
+  };
+  struct CMachine {
+    std::vector<CState> states;
+    std::size_t initial = 0;
+    std::size_t tis_slot = 0;
+    bool started = false;
+    bool stopped = false;
+    std::size_t active = 0;
+    double entered_t = 0.0;
+  };
+  struct Timer {
+    std::size_t value_slot = 0;
+    std::size_t started_slot = 0;
+    bool started = false;
+    double start_t = 0.0;
+  };
+
+  std::vector<MachineConfig> cfg;
+  std::vector<std::string> telemetry_names;
+  EngineOptions options;
+
+  std::vector<std::string> var_names;
+  Variables vars;
+  std::map<std::string, std::size_t, std::less<>> globals;  // name -> slot (all but time_in_state)
+  std::size_t t_slot = 0;
+  std::map<std::string, std::size_t, std::less<>> flag_slot;
+  std::map<std::string, std::size_t, std::less<>> timer_index;
+  std::vector<Timer> timers;
+  std::vector<CMachine> machines;
+
+  std::vector<std::pair<std::size_t, double>> pending_flags;
+  std::vector<std::size_t> pending_timers;
+  bool have_stepped = false;
+  std::uint64_t last_step = 0;
+  double last_t = 0.0;
+
+  std::size_t NewSlot(std::string name) {
+    var_names.push_back(name);
+    globals.emplace(std::move(name), var_names.size() - 1);
+    return var_names.size() - 1;
+  }
+
+  void Build();
+  CAction CompileAction(const Action& a, const std::string& where);
+  std::vector<CAction> CompileList(const std::vector<Action>& list, const std::string& where);
+  void RunActions(const std::vector<CAction>& list, std::size_t mi, std::string_view state,
+                  std::string_view from, std::string_view to, std::uint64_t step, double t,
+                  std::span<const double> telemetry, StepResult& r);
+  bool EvalGuard(CGuard& g, std::size_t mi, std::uint64_t step, double t,
+                 std::span<const double> telemetry);
+};
+
+namespace {
+
+// Calls fn(action, where) for every action in the configuration.
+template <typename Fn>
+void ForEachAction(const std::vector<MachineConfig>& cfg, Fn&& fn) {
+  for (const MachineConfig& m : cfg) {
+    for (const State& s : m.states) {
+      const std::string base = "machine " + Q(m.name) + ", state " + Q(s.name) + ", ";
+      const auto list = [&](const std::vector<Action>& l, const std::string& prefix) {
+        for (std::size_t i = 0; i < l.size(); ++i) {
+          fn(l[i], prefix + "action " + std::to_string(i + 1));
+        }
+      };
+      list(s.on_entry, base + "on_entry ");
+      list(s.during, base + "during ");
+      list(s.on_exit, base + "on_exit ");
+      for (std::size_t k = 0; k < s.transitions.size(); ++k) {
+        list(s.transitions[k].actions, base + "transition " + std::to_string(k + 1) + " (to " +
+                                           Q(s.transitions[k].to) + "), ");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void Engine::Impl::Build() {
+  if (cfg.empty()) throw EngineError("no machines configured");
+
+  // Names of machines and states.
+  std::set<std::string, std::less<>> machine_names;
+  for (const MachineConfig& m : cfg) {
+    if (!IsIdentifier(m.name)) throw EngineError("machine name " + Q(m.name) + " is not an identifier");
+    if (!machine_names.insert(m.name).second) throw EngineError("machine " + Q(m.name) + " is defined twice");
+    if (m.states.empty()) throw EngineError("machine " + Q(m.name) + ": no states");
+    std::set<std::string, std::less<>> state_names;
+    for (const State& s : m.states) {
+      if (!IsIdentifier(s.name)) {
+        throw EngineError("machine " + Q(m.name) + ": state name " + Q(s.name) + " is not an identifier");
+      }
+      if (!state_names.insert(s.name).second) {
+        throw EngineError("machine " + Q(m.name) + ": state " + Q(s.name) + " is defined twice");
+      }
+    }
+    if (m.initial.empty()) throw EngineError("machine " + Q(m.name) + ": no initial state");
+    if (!state_names.contains(m.initial)) {
+      throw EngineError("machine " + Q(m.name) + ": initial state " + Q(m.initial) + " is not defined");
+    }
+  }
+
+  // Telemetry.
+  for (std::size_t i = 0; i < telemetry_names.size(); ++i) {
+    const std::string& n = telemetry_names[i];
+    const std::string where = "telemetry name " + std::to_string(i + 1) + " " + Q(n);
+    if (!IsDottedName(n)) throw EngineError(where + " is not a valid name");
+    if (n == "t" || n == "time_in_state" || n.starts_with("flag.") || n.starts_with("timer.") ||
+        n.starts_with("state.") || n.starts_with("fn.")) {
+      throw EngineError(where + " is reserved");
+    }
+    if (globals.contains(n)) throw EngineError(where + " is given twice");
+    NewSlot(n);
+  }
+  t_slot = NewSlot("t");
+
+  // Actions first: they define flags and timers.
+  std::set<std::string> flags, timer_names;
+  ForEachAction(cfg, [&](const Action& a, const std::string& where) {
+    switch (a.kind) {
+      case Action::kSetFlag:
+      case Action::kClearFlag:
+        if (!IsIdentifier(a.target)) throw EngineError(where + ": flag name " + Q(a.target) + " is not an identifier");
+        flags.insert(a.target);
+        break;
+      case Action::kStartTimer:
+        if (!IsIdentifier(a.target)) throw EngineError(where + ": timer name " + Q(a.target) + " is not an identifier");
+        timer_names.insert(a.target);
+        break;
+      case Action::kCommand:
+        if (a.command.empty()) throw EngineError(where + ": command action has no command");
+        break;
+      case Action::kCall:
+        if (!options.actions.contains(a.command)) {
+          throw EngineError(where + ": action function " + Q(a.command) + " is not registered");
+        }
+        break;
+      case Action::kLogEvent:
+      case Action::kEndRun:
+        break;
+      default:
+        throw EngineError(where + ": unknown action kind " + std::to_string(static_cast<int>(a.kind)));
+    }
+  });
+
+  machines.resize(cfg.size());
+  for (std::size_t mi = 0; mi < cfg.size(); ++mi) {
+    machines[mi].tis_slot = var_names.size();
+    var_names.push_back(cfg[mi].name + ".time_in_state");
+  }
+  for (const std::string& f : flags) flag_slot.emplace(f, NewSlot("flag." + f));
+  for (const std::string& tn : timer_names) {
+    Timer tm;
+    tm.value_slot = NewSlot("timer." + tn);
+    tm.started_slot = NewSlot("timer." + tn + ".started");
+    timer_index.emplace(tn, timers.size());
+    timers.push_back(tm);
+  }
+  for (std::size_t mi = 0; mi < cfg.size(); ++mi) {
+    machines[mi].states.resize(cfg[mi].states.size());
+    for (std::size_t si = 0; si < cfg[mi].states.size(); ++si) {
+      machines[mi].states[si].slot = NewSlot("state." + cfg[mi].name + "." + cfg[mi].states[si].name);
+    }
+  }
+  std::map<std::size_t, const GuardFn*> fn_of_slot;
+  for (const auto& [name, fn] : options.guards) fn_of_slot.emplace(NewSlot("fn." + name), &fn);
+  vars.assign(var_names.size(), 0.0);
+  for (const Timer& tm : timers) vars[tm.value_slot] = kTimerNotStarted;
+
+  // States, transitions, guards.
+  for (std::size_t mi = 0; mi < cfg.size(); ++mi) {
+    const MachineConfig& m = cfg[mi];
+    CMachine& cm = machines[mi];
+    std::map<std::string, std::size_t, std::less<>> index;
+    for (std::size_t si = 0; si < m.states.size(); ++si) index.emplace(m.states[si].name, si);
+    cm.initial = index.at(m.initial);
+    const std::size_t tis = cm.tis_slot;
+    const VariableResolver resolver = [this, tis](std::string_view name) -> std::optional<std::size_t> {
+      if (name == "time_in_state") return tis;
+      const auto it = globals.find(name);
+      if (it == globals.end()) return std::nullopt;
+      return it->second;
+    };
+    for (std::size_t si = 0; si < m.states.size(); ++si) {
+      const State& s = m.states[si];
+      CState& cs = cm.states[si];
+      const std::string where = "machine " + Q(m.name) + ", state " + Q(s.name);
+      if (s.terminal && !s.transitions.empty()) {
+        throw EngineError(where + ": a terminal state cannot have transitions");
+      }
+      cs.entry = CompileList(s.on_entry, where);
+      cs.during = CompileList(s.during, where);
+      cs.exit = CompileList(s.on_exit, where);
+      for (std::size_t k = 0; k < s.transitions.size(); ++k) {
+        const Transition& tr = s.transitions[k];
+        const std::string twhere = where + ", transition " + std::to_string(k + 1) + " (to " + Q(tr.to) + ")";
+        CTransition ct;
+        const auto it = index.find(tr.to);
+        if (it == index.end()) throw EngineError(twhere + ": target state is not defined in machine " + Q(m.name));
+        ct.to = it->second;
+        if (!tr.guard.empty()) {
+          try {
+            ct.guard.expr = Expression::Parse(tr.guard, resolver);
+          } catch (const ParseError& e) {
+            throw EngineError(twhere + ": guard " + e.what());
+          }
+          for (std::size_t slot : ct.guard.expr->slots()) {
+            const auto f = fn_of_slot.find(slot);
+            if (f != fn_of_slot.end()) ct.guard.fns.emplace_back(slot, f->second);
+          }
+        }
+        ct.actions = CompileList(tr.actions, twhere);
+        cs.transitions.push_back(std::move(ct));
+      }
+    }
+  }
+}
+
+Engine::Impl::CAction Engine::Impl::CompileAction(const Action& a, const std::string&) {
+  CAction c;
+  c.cfg = &a;
+  switch (a.kind) {
+    case Action::kSetFlag:
+    case Action::kClearFlag: c.slot = flag_slot.at(a.target); break;
+    case Action::kStartTimer: c.slot = timer_index.at(a.target); break;
+    case Action::kCall: c.fn = &options.actions.find(a.command)->second; break;
+    default: break;
+  }
+  return c;
+}
+
+std::vector<Engine::Impl::CAction> Engine::Impl::CompileList(const std::vector<Action>& list,
+                                                             const std::string& where) {
+  std::vector<CAction> out;
+  out.reserve(list.size());
+  for (const Action& a : list) out.push_back(CompileAction(a, where));
+  return out;
+}
+
+bool Engine::Impl::EvalGuard(CGuard& g, std::size_t mi, std::uint64_t step, double t,
+                             std::span<const double> telemetry) {
+  if (!g.expr) return true;
+  if (!g.fns.empty()) {
+    const CMachine& m = machines[mi];
+    GuardContext ctx;
+    ctx.step = step;
+    ctx.t = t;
+    ctx.machine = cfg[mi].name;
+    ctx.state = cfg[mi].states[m.active].name;
+    ctx.time_in_state = vars[m.tis_slot];
+    ctx.telemetry = telemetry;
+    for (const auto& [slot, fn] : g.fns) vars[slot] = (*fn)(ctx) ? 1.0 : 0.0;
+  }
+  return g.expr->EvaluateBool(vars);
+}
+
+void Engine::Impl::RunActions(const std::vector<CAction>& list, std::size_t mi, std::string_view state,
+                              std::string_view from, std::string_view to, std::uint64_t step, double t,
+                              std::span<const double> telemetry, StepResult& r) {
+  if (list.empty()) return;
+  ActionContext::Sink sink{&r, from, to};
+  ActionContext ctx;
+  ctx.step = step;
+  ctx.t = t;
+  ctx.machine = cfg[mi].name;
+  ctx.state = state;
+  ctx.telemetry = telemetry;
+  ctx.sink_ = &sink;
+  for (const CAction& a : list) {
+    const Action& c = *a.cfg;
+    ctx.action = &c;
+    switch (c.kind) {
+      case Action::kCommand: ctx.IssueCommand(c.command, c.target, c.value); break;
+      case Action::kSetFlag: pending_flags.emplace_back(a.slot, 1.0); break;
+      case Action::kClearFlag: pending_flags.emplace_back(a.slot, 0.0); break;
+      case Action::kStartTimer: pending_timers.push_back(a.slot); break;
+      case Action::kLogEvent: ctx.LogEvent(c.text); break;
+      case Action::kEndRun: ctx.RequestEndRun(c.text); break;
+      case Action::kCall: (*a.fn)(ctx); break;
+    }
+  }
+}
+
+Engine::Engine(std::vector<MachineConfig> machines, std::vector<std::string> telemetry_names,
+               EngineOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->cfg = std::move(machines);
+  impl_->telemetry_names = std::move(telemetry_names);
+  impl_->options = std::move(options);
+  impl_->Build();
+}
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+StepResult Engine::Step(std::uint64_t step, double t, const std::vector<double>& telemetry) {
+  Impl& I = *impl_;
+  if (telemetry.size() != I.telemetry_names.size()) {
+    throw EngineError("Step: " + std::to_string(telemetry.size()) + " telemetry values, expected " +
+                      std::to_string(I.telemetry_names.size()));
+  }
+  if (!std::isfinite(t)) throw EngineError("Step: t is not finite");
+  if (I.have_stepped && (step <= I.last_step || t < I.last_t)) {
+    throw EngineError("Step: step " + std::to_string(step) + " does not follow step " +
+                      std::to_string(I.last_step) + " (steps must increase, t must not decrease)");
+  }
+  I.have_stepped = true;
+  I.last_step = step;
+  I.last_t = t;
+
+  // 1. Snapshot (flags and state.* are already current).
+  for (std::size_t i = 0; i < telemetry.size(); ++i) I.vars[i] = telemetry[i];
+  I.vars[I.t_slot] = t;
+  for (const Impl::CMachine& m : I.machines) I.vars[m.tis_slot] = m.started ? t - m.entered_t : 0.0;
+  for (const Impl::Timer& tm : I.timers) {
+    I.vars[tm.value_slot] = tm.started ? t - tm.start_t : kTimerNotStarted;
+    I.vars[tm.started_slot] = tm.started ? 1.0 : 0.0;
+  }
+
+  StepResult r;
+  r.step = step;
+  r.t = t;
+  const std::span<const double> tel(telemetry);
+  std::vector<std::size_t> before(I.machines.size());
+  for (std::size_t mi = 0; mi < I.machines.size(); ++mi) {
+    Impl::CMachine& m = I.machines[mi];
+    const MachineConfig& mc = I.cfg[mi];
+    before[mi] = m.active;
+    if (!m.started) {
+      m.started = true;
+      m.active = m.initial;
+      m.entered_t = t;
+      const State& s = mc.states[m.initial];
+      r.events.push_back({Event::kTransition, mc.name, std::string(kInitialPseudoState), s.name, t, step, ""});
+      I.RunActions(m.states[m.initial].entry, mi, s.name, s.name, s.name, step, t, tel, r);
+      m.stopped = s.terminal;
+      continue;
+    }
+    if (m.stopped) continue;
+    Impl::CState& cs = m.states[m.active];
+    bool fired = false;
+    for (std::size_t k = 0; k < cs.transitions.size(); ++k) {
+      Impl::CTransition& tr = cs.transitions[k];
+      if (!I.EvalGuard(tr.guard, mi, step, t, tel)) continue;
+      const State& from = mc.states[m.active];
+      const State& to = mc.states[tr.to];
+      r.events.push_back({Event::kTransition, mc.name, from.name, to.name, t, step, mc.states[m.active].transitions[k].guard});
+      I.RunActions(cs.exit, mi, from.name, from.name, from.name, step, t, tel, r);
+      I.RunActions(tr.actions, mi, from.name, from.name, to.name, step, t, tel, r);
+      m.active = tr.to;
+      m.entered_t = t;
+      I.RunActions(m.states[tr.to].entry, mi, to.name, to.name, to.name, step, t, tel, r);
+      m.stopped = to.terminal;
+      fired = true;
+      break;
+    }
+    if (!fired) {
+      const State& s = mc.states[m.active];
+      I.RunActions(cs.during, mi, s.name, s.name, s.name, step, t, tel, r);
+    }
+  }
+
+  // 8. Apply writes.
+  for (const auto& [slot, v] : I.pending_flags) I.vars[slot] = v;
+  I.pending_flags.clear();
+  for (std::size_t ti : I.pending_timers) {
+    I.timers[ti].started = true;
+    I.timers[ti].start_t = t;
+  }
+  I.pending_timers.clear();
+  r.machines.reserve(I.machines.size());
+  r.all_stopped = true;
+  for (std::size_t mi = 0; mi < I.machines.size(); ++mi) {
+    Impl::CMachine& m = I.machines[mi];
+    I.vars[m.states[before[mi]].slot] = 0.0;
+    I.vars[m.states[m.active].slot] = 1.0;
+    r.machines.push_back({I.cfg[mi].name, I.cfg[mi].states[m.active].name, t - m.entered_t, m.stopped});
+    r.all_stopped = r.all_stopped && m.stopped;
+  }
+  return r;
+}
+
+std::vector<std::string> Engine::ActiveStates() const {
+  std::vector<std::string> out;
+  for (std::size_t mi = 0; mi < impl_->machines.size(); ++mi) {
+    const Impl::CMachine& m = impl_->machines[mi];
+    out.push_back(m.started ? impl_->cfg[mi].states[m.active].name : std::string());
+  }
+  return out;
+}
+
+std::string Engine::ToDot(const std::vector<std::string>& active_states_per_machine) const {
+  const std::vector<MachineConfig>& cfg = impl_->cfg;
+  if (active_states_per_machine.size() > cfg.size()) {
+    throw EngineError("ToDot: " + std::to_string(active_states_per_machine.size()) +
+                      " active states given for " + std::to_string(cfg.size()) + " machines");
+  }
+  std::string out = "digraph edl_statemachine {\n  compound=true;\n  node [fontname=\"Helvetica\"];\n"
+                    "  edge [fontname=\"Helvetica\", fontsize=10];\n";
+  for (std::size_t mi = 0; mi < cfg.size(); ++mi) {
+    const MachineConfig& m = cfg[mi];
+    const std::string active = mi < active_states_per_machine.size() ? active_states_per_machine[mi] : "";
+    bool found = active.empty();
+    const std::string p = "m" + std::to_string(mi) + "_";
+    std::map<std::string, std::size_t, std::less<>> index;
+    for (std::size_t si = 0; si < m.states.size(); ++si) index.emplace(m.states[si].name, si);
+    out += "  subgraph cluster_" + std::to_string(mi) + " {\n    label=\"" + DotEscape(m.name) + "\";\n";
+    out += "    " + p + "initial [shape=diamond, label=\"\", width=0.25, height=0.25];\n";
+    for (std::size_t si = 0; si < m.states.size(); ++si) {
+      const State& s = m.states[si];
+      const bool on = s.name == active;
+      found = found || on;
+      std::string style = s.terminal ? "" : "rounded";
+      if (on) style += style.empty() ? "filled" : ",filled";
+      out += "    " + p + "s" + std::to_string(si) + " [label=\"" + DotEscape(s.name) + "\", shape=box";
+      if (!style.empty()) out += ", style=\"" + style + "\"";
+      if (on) out += ", fillcolor=green";
+      out += "];\n";
+    }
+    out += "    " + p + "initial -> " + p + "s" + std::to_string(index.at(m.initial)) + ";\n";
+    for (std::size_t si = 0; si < m.states.size(); ++si) {
+      const State& s = m.states[si];
+      for (std::size_t k = 0; k < s.transitions.size(); ++k) {
+        const Transition& tr = s.transitions[k];
+        std::string label(1, '[');
+        label.append(std::to_string(k + 1)).push_back(']');
+        if (!tr.guard.empty()) label += " " + tr.guard;
+        out += "    " + p + "s" + std::to_string(si) + " -> " + p + "s" + std::to_string(index.at(tr.to)) +
+               " [label=\"" + DotEscape(label) + "\"];\n";
+      }
+    }
+    out += "  }\n";
+    if (!found) {
+      throw EngineError("ToDot: machine " + Q(m.name) + " has no state " + Q(active));
+    }
+  }
+  out += "}\n";
+  return out;
+}
+
+const std::vector<MachineConfig>& Engine::machines() const { return impl_->cfg; }
+const std::vector<std::string>& Engine::variable_names() const { return impl_->var_names; }
+
+}  // namespace edl::sm
