@@ -209,8 +209,9 @@ int ServiceNode::Run() {
       commands_issued_ = 0;
       events_published_ = 0;
       commands_now_.clear();
-      if (tick.commands() > 0) {
-        if (!command_inbox_) throw std::runtime_error("tick announces commands but this service has no command reader");
+      // A service that does not subscribe to commands (the wiring says so) is
+      // never their target.
+      if (tick.commands() > 0 && command_inbox_) {
         WaitFor([&] { return k > 0 && command_inbox_->CountAt(k - 1) >= tick.commands(); }, "the commands of this step");
         for (const auto& c : *command_inbox_->At(k - 1)) {
           if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);

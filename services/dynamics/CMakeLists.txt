@@ -1,5 +1,6 @@
-# Pure model libraries (no DDS) and their unit tests.
+# Pure model libraries (no DDS) and their unit tests; the node; the process.
 add_subdirectory(models)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
-  add_subdirectory(node)
-endif()
+add_subdirectory(node)
+add_executable(edl-dynamics main.cpp)
+edl_target_defaults(edl-dynamics)
+target_link_libraries(edl-dynamics PRIVATE edl_dynamics_node)

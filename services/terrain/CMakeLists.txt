@@ -1,5 +1,6 @@
-# Pure model libraries (no DDS) and their unit tests.
+# Pure model libraries (no DDS) and their unit tests; the node; the process.
 add_subdirectory(models)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
-  add_subdirectory(node)
-endif()
+add_subdirectory(node)
+add_executable(edl-terrain main.cpp)
+edl_target_defaults(edl-terrain)
+target_link_libraries(edl-terrain PRIVATE edl_terrain_node)

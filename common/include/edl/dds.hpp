@@ -200,10 +200,11 @@ class StepInbox {
       by_step_[s.step()].push_back(s);
     });
   }
-  // Samples of step k received so far (nullptr if none).
+  // Samples of step k received so far (never null: empty if none).
   const std::vector<T>* At(std::uint64_t step) const {
+    static const std::vector<T> kNone;
     auto it = by_step_.find(step);
-    return it == by_step_.end() ? nullptr : &it->second;
+    return it == by_step_.end() ? &kNone : &it->second;
   }
   std::size_t CountAt(std::uint64_t step) const {
     auto it = by_step_.find(step);

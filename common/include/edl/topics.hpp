@@ -78,7 +78,7 @@ inline const std::vector<TopicWiring>& Wiring() {
       {topics::kTick, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
       {topics::kRunControl, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
       {topics::kRunConfig, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
-      {topics::kBodyState, S::kDynamics, {S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine, S::kOrchestrator}},
+      {topics::kBodyState, S::kDynamics, {S::kEnvironment, S::kTerrain, S::kStatemachine, S::kOrchestrator}},
       {topics::kBodyLoads, S::kDynamics, {S::kStatemachine, S::kOrchestrator}},
       {topics::kAtmosphere, S::kEnvironment, {S::kDynamics, S::kStatemachine, S::kOrchestrator}},
       {topics::kTerrainHeight, S::kTerrain, {S::kInstruments, S::kStatemachine, S::kOrchestrator}},

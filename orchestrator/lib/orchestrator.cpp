@@ -1,0 +1,592 @@
+#include "orchestrator.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+#include "edl/dds.hpp"
+#include "edl/topics.hpp"
+#include "edl_idl/body.h"
+#include "edl_idl/bodyPubSubTypes.h"
+#include "edl_idl/command.h"
+#include "edl_idl/commandPubSubTypes.h"
+#include "edl_idl/environment.h"
+#include "edl_idl/environmentPubSubTypes.h"
+#include "edl_idl/instruments.h"
+#include "edl_idl/instrumentsPubSubTypes.h"
+#include "edl_idl/run.h"
+#include "edl_idl/runPubSubTypes.h"
+#include "edl_idl/statemachine.h"
+#include "edl_idl/statemachinePubSubTypes.h"
+#include "edl_idl/terrain.h"
+#include "edl_idl/terrainPubSubTypes.h"
+#include "scenario_check.hpp"
+
+namespace edl::orch {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string HostName() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Fixed-format numbers: the same double always prints the same bytes.
+void Num(std::string& line, double v) {
+  char buf[40];
+  const int n = std::snprintf(buf, sizeof buf, "%.12g", v);
+  line.append(buf, static_cast<std::size_t>(n > 0 ? n : 0));
+}
+
+class CsvFile {
+ public:
+  CsvFile(const std::string& path, const std::string& header) : f_(std::fopen(path.c_str(), "w")) {
+    if (f_ == nullptr) throw std::runtime_error("cannot write " + path);
+    std::fputs(header.c_str(), f_);
+    std::fputc('\n', f_);
+  }
+  ~CsvFile() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+  void Row(const std::string& line) {
+    std::fputs(line.c_str(), f_);
+    std::fputc('\n', f_);
+  }
+  void Flush() { std::fflush(f_); }
+
+ private:
+  std::FILE* f_;
+};
+
+struct TimelineEvent {
+  std::uint64_t step;
+  SimTimeNs t;
+  std::string source;
+  std::string name;
+  std::string detail;
+};
+
+}  // namespace
+
+struct Orchestrator::Impl {
+  OrchestratorOptions opt;
+  RunParams params;
+  std::shared_ptr<SimClock> clock = std::make_shared<SimClock>();
+  std::shared_ptr<spdlog::logger> log;
+  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Waiter> waiter;
+
+  std::unique_ptr<dds::Writer<msg::Tick, msg::TickPubSubType>> tick_w;
+  std::unique_ptr<dds::Writer<msg::RunControl, msg::RunControlPubSubType>> control_w;
+  std::unique_ptr<dds::Writer<msg::RunConfig, msg::RunConfigPubSubType>> config_w;
+  std::unique_ptr<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>> acks;
+  std::unique_ptr<dds::Reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>> status_r;
+  std::unique_ptr<dds::StepInbox<msg::BodyState, msg::BodyStatePubSubType>> states;
+  std::unique_ptr<dds::StepInbox<msg::BodyLoads, msg::BodyLoadsPubSubType>> loads;
+  std::unique_ptr<dds::StepInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>> atmo;
+  std::unique_ptr<dds::StepInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>> terrain;
+  std::unique_ptr<dds::StepInbox<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>> altim;
+  std::unique_ptr<dds::StepInbox<msg::Event, msg::EventPubSubType>> events;
+  std::unique_ptr<dds::StepInbox<msg::Command, msg::CommandPubSubType>> commands;
+  std::unique_ptr<dds::StepInbox<msg::MachineStatus, msg::MachineStatusPubSubType>> machines;
+
+  struct ServiceRecord {
+    std::string name;
+    std::string host;
+    int pid{0};
+    msg::ServiceState state{msg::STATE_STARTING};
+    std::string detail;
+    bool seen{false};
+  };
+  std::map<std::uint8_t, ServiceRecord> services;
+
+  std::atomic<bool> stop{false};
+  std::mutex lost_mutex;
+  std::vector<std::pair<std::string, std::string>> lost_reports;
+
+  std::vector<std::unique_ptr<CsvFile>> body_csv;
+  std::vector<std::unique_ptr<CsvFile>> alt_csv;
+  std::unique_ptr<CsvFile> events_csv;
+  std::vector<TimelineEvent> timeline;
+
+  // Results.
+  std::string status = "ok";
+  std::string error;
+  std::uint64_t steps_done{0};
+  SimTimeNs t_end{0};
+  std::uint64_t overruns{0};
+  double max_lateness_s{0};
+  double peak_g{0}, peak_g_t{0}, peak_q{0}, peak_q_t{0};
+  std::uint64_t total_rhs{0};
+  std::string end_reason;
+
+  void DrainStatus() {
+    status_r->TakeAll([this](const msg::ServiceStatus& s) {
+      if (s.run_id() != opt.run_id) return;
+      auto& r = services[s.service()];
+      r.name = s.name();
+      r.host = s.host();
+      r.pid = s.pid();
+      r.state = s.state();
+      r.detail = s.detail();
+      r.seen = true;
+    });
+  }
+
+  // A lost or failed service, or "" if all is well.
+  std::string CheckHealth() {
+    for (const std::string& p : participant->listener().TakeLost()) {
+      if (p.rfind("edl-", 0) == 0) return "lost service " + p.substr(4) + " (its DDS participant disappeared)";
+    }
+    {
+      std::lock_guard<std::mutex> lock(lost_mutex);
+      if (!lost_reports.empty()) return "lost service " + lost_reports.front().first + " (" + lost_reports.front().second + ")";
+    }
+    for (const auto& [id, r] : services) {
+      if (r.state == msg::STATE_ERROR) return "service " + r.name + " failed: " + r.detail;
+      if (r.state == msg::STATE_STOPPED) return "service " + r.name + " stopped during the run";
+    }
+    if (stop) return "interrupted (signal)";
+    return "";
+  }
+
+  void AddEvent(std::uint64_t step, SimTimeNs t, const std::string& source, const std::string& name,
+                const std::string& detail) {
+    timeline.push_back({step, t, source, name, detail});
+    std::string line = std::to_string(step) + ",";
+    Num(line, ToSeconds(t));
+    line += "," + source + "," + name + ",\"" + detail + "\"";
+    events_csv->Row(line);
+    events_csv->Flush();
+    log->info("event {} {} ({})", source, name, detail);
+  }
+
+  void OpenOutputs() {
+    fs::create_directories(fs::path(opt.out_dir) / "telemetry");
+    for (const auto& b : params.bodies) {
+      body_csv.push_back(std::make_unique<CsvFile>(
+          (fs::path(opt.out_dir) / "telemetry" / (b.name + ".csv")).string(),
+          "t_s,alt_m,agl_m,lat_deg,lon_deg,v_rel_mps,fpa_deg,azimuth_deg,mach,qbar_pa,accel_g,density_kgpm3,"
+          "speed_of_sound_mps,drag_area_m2,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,mass_kg"));
+    }
+    for (const auto& a : params.altimeters) {
+      alt_csv.push_back(std::make_unique<CsvFile>((fs::path(opt.out_dir) / "telemetry" / (a + ".csv")).string(),
+                                                  "t_s,valid,range_m,true_range_m,sigma_m"));
+    }
+    events_csv = std::make_unique<CsvFile>((fs::path(opt.out_dir) / "events.csv").string(), "step,t_s,source,name,detail");
+  }
+
+  void Setup() {
+    config::Document doc = config::LoadText(opt.scenario_yaml, opt.scenario_path);
+    params = ParseRunParams(config::RootOf(doc));
+    if (opt.rate >= 0) params.rate = opt.rate;
+    participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator");
+    waiter = std::make_unique<dds::Waiter>();
+    tick_w = std::make_unique<dds::Writer<msg::Tick, msg::TickPubSubType>>(*participant, topics::kTick, qos::kStepWriter);
+    control_w = std::make_unique<dds::Writer<msg::RunControl, msg::RunControlPubSubType>>(*participant, topics::kRunControl,
+                                                                                        qos::kConfigWriter);
+    config_w = std::make_unique<dds::Writer<msg::RunConfig, msg::RunConfigPubSubType>>(*participant, topics::kRunConfig,
+                                                                                     qos::kConfigWriter);
+    status_r = std::make_unique<dds::Reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>>(
+        *participant, topics::kServiceStatus, qos::kConfigReader);
+    waiter->Add(status_r->condition(), [this] {
+      DrainStatus();
+      return std::size_t{0};
+    });
+    auto inbox = [this](auto& ptr, const char* topic, const char* profile) {
+      using I = typename std::remove_reference_t<decltype(ptr)>::element_type;
+      ptr = std::make_unique<I>(*participant, topic, profile, opt.run_id);
+      waiter->AddInbox(*ptr);
+    };
+    inbox(acks, topics::kStepAck, qos::kStepReader);
+    inbox(states, topics::kBodyState, qos::kStepReader);
+    inbox(loads, topics::kBodyLoads, qos::kStepReader);
+    inbox(atmo, topics::kAtmosphere, qos::kStepReader);
+    inbox(terrain, topics::kTerrainHeight, qos::kStepReader);
+    inbox(altim, topics::kAltimeter, qos::kStepReader);
+    inbox(events, topics::kEvent, qos::kEventReader);
+    inbox(commands, topics::kCommand, qos::kEventReader);
+    inbox(machines, topics::kMachineStatus, qos::kStepReader);
+    OpenOutputs();
+  }
+
+  void SendControl(msg::RunCommand c, const std::string& reason) {
+    msg::RunControl rc;
+    rc.run_id(opt.run_id);
+    rc.step(steps_done);
+    rc.command(c);
+    rc.reason(reason);
+    control_w->Write(rc);
+  }
+
+  std::string MissingServices(msg::ServiceState wanted) {
+    std::string missing;
+    for (Service s : kSteppedServices) {
+      const auto it = services.find(static_cast<std::uint8_t>(s));
+      if (it == services.end() || !it->second.seen) {
+        missing += (missing.empty() ? "" : "; ") + std::string(ServiceName(s)) + ": never reported";
+      } else if (it->second.state != wanted) {
+        missing += (missing.empty() ? "" : "; ") + it->second.name +
+                   (it->second.detail.empty() ? ": not ready" : ": " + it->second.detail);
+      }
+    }
+    return missing;
+  }
+
+  bool Startup() {
+    msg::RunConfig rc;
+    rc.run_id(opt.run_id);
+    rc.seed(params.seed);
+    rc.scenario_yaml(opt.scenario_yaml);
+    rc.scenario_path(opt.scenario_path);
+    config_w->Write(rc);
+    SendControl(msg::RUN_CONFIGURE, "");
+    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(params.startup_timeout_s * 1000));
+    while (true) {
+      waiter->DrainAll();
+      const std::string health = CheckHealth();
+      if (!health.empty() && health.rfind("lost", 0) != 0) {
+        Fail("start-up failed: " + health);
+        return false;
+      }
+      {
+        std::lock_guard<std::mutex> lock(lost_mutex);
+        if (!lost_reports.empty()) {
+          Fail("start-up failed: service " + lost_reports.front().first + " exited (" + lost_reports.front().second + ")");
+          return false;
+        }
+      }
+      const std::string missing = MissingServices(msg::STATE_READY);
+      const int ticks_matched = tick_w->Matched();
+      if (missing.empty() && ticks_matched >= 5 && acks->reader().Matched() >= 5 &&
+          states->reader().Matched() >= 1 && atmo->reader().Matched() >= 1 && terrain->reader().Matched() >= 1 &&
+          altim->reader().Matched() >= 1 && loads->reader().Matched() >= 1) {
+        return true;
+      }
+      if (Clock::now() >= deadline) {
+        Fail("start-up timed out after " + std::to_string(params.startup_timeout_s) + " s: " +
+             (missing.empty() ? "orchestrator topics not matched (tick readers " + std::to_string(ticks_matched) + "/5)" : missing));
+        return false;
+      }
+      waiter->WaitUntil([] { return false; }, Clock::now() + std::chrono::milliseconds(20));
+    }
+  }
+
+  void Fail(const std::string& why) {
+    if (status == "ok") {
+      status = "error";
+      error = why;
+      log->error("{}", why);
+    }
+  }
+
+  // Waits for pred, watching service health. False (and Fail) on trouble.
+  bool WaitStep(const std::function<bool()>& pred, std::uint64_t k, const char* what) {
+    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(params.step_timeout_s * 1000));
+    while (true) {
+      // Wait in short slices so a lost service is noticed promptly.
+      const auto slice = std::min(deadline, Clock::now() + std::chrono::milliseconds(50));
+      if (waiter->WaitUntil(pred, slice)) return true;
+      const std::string health = CheckHealth();
+      if (!health.empty()) {
+        Fail("step " + std::to_string(k) + ": " + health);
+        return false;
+      }
+      if (Clock::now() >= deadline) {
+        Fail("step " + std::to_string(k) + ": timed out after " + std::to_string(params.step_timeout_s) +
+             " s waiting for " + what);
+        return false;
+      }
+    }
+  }
+
+  void RecordStep(std::uint64_t k) {
+    for (std::size_t i = 0; i < params.bodies.size(); ++i) {
+      const std::uint32_t id = params.bodies[i].id;
+      const msg::BodyState* s = nullptr;
+      const msg::AtmosphereSample* a = nullptr;
+      const msg::BodyLoads* l = nullptr;
+      const msg::TerrainHeight* h = nullptr;
+      for (const auto& x : *states->At(k)) if (x.body_id() == id) s = &x;
+      for (const auto& x : *atmo->At(k)) if (x.body_id() == id) a = &x;
+      for (const auto& x : *loads->At(k)) if (x.body_id() == id) l = &x;
+      for (const auto& x : *terrain->At(k)) if (x.body_id() == id) h = &x;
+      if (!s || !a || !l || !h) continue;
+      const double ts = ToSeconds(s->t_ns());
+      std::string line;
+      line.reserve(320);
+      auto col = [&](double v) {
+        if (!line.empty()) line += ',';
+        Num(line, v);
+      };
+      col(ts);
+      col(s->alt());
+      col(h->height_above_terrain());
+      col(s->lat_deg());
+      col(s->lon_deg());
+      col(s->v_rel());
+      col(s->fpa_deg());
+      col(s->azimuth_deg());
+      col(a->mach());
+      col(a->qbar());
+      col(l->accel_g());
+      col(a->density());
+      col(a->speed_of_sound());
+      col(l->drag_area());
+      for (int j = 0; j < 3; ++j) col(s->p_NB_N()[j]);
+      for (int j = 0; j < 3; ++j) col(s->v_NB_N()[j]);
+      col(s->mass());
+      body_csv[i]->Row(line);
+      body_csv[i]->Flush();
+      if (i == 0) {
+        if (l->accel_g() > peak_g) { peak_g = l->accel_g(); peak_g_t = ts; }
+        if (a->qbar() > peak_q) { peak_q = a->qbar(); peak_q_t = ts; }
+      }
+    }
+    for (std::size_t j = 0; j < params.altimeters.size(); ++j) {
+      for (const auto& m : *altim->At(k)) {
+        if (m.instrument_name() != params.altimeters[j]) continue;
+        std::string line;
+        Num(line, ToSeconds(m.t_ns()));
+        line += m.valid() ? ",1," : ",0,";
+        Num(line, m.range());
+        line += ',';
+        Num(line, m.true_range());
+        line += ',';
+        Num(line, m.sigma());
+        alt_csv[j]->Row(line);
+        alt_csv[j]->Flush();
+      }
+    }
+  }
+
+  void Loop() {
+    const std::size_t nb = params.bodies.size();
+    const std::size_t na = params.altimeters.size();
+    const SimTimeNs dt = params.time.dt;
+    std::uint32_t pending_commands = 0;
+    const auto wall0 = Clock::now();
+    AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
+    for (std::uint64_t k = 0;; ++k) {
+      const SimTimeNs t = static_cast<SimTimeNs>(k) * dt;
+      clock->Set(t);
+      if (params.rate > 0) {
+        const auto due = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(t) / params.rate));
+        std::this_thread::sleep_until(due);
+      }
+      msg::Tick tick;
+      tick.run_id(opt.run_id);
+      tick.step(k);
+      tick.t_ns(t);
+      tick.dt_ns(dt);
+      tick.commands(pending_commands);
+      tick_w->Write(tick);
+      if (!WaitStep([&] { return acks->CountAt(k) >= 5; }, k, "acknowledgements")) {
+        std::string missing;
+        for (Service s : kSteppedServices) {
+          bool got = false;
+          if (acks->At(k)) for (const auto& a : *acks->At(k)) got = got || a.service() == static_cast<std::uint8_t>(s);
+          if (!got) missing += (missing.empty() ? "" : ", ") + std::string(ServiceName(s));
+        }
+        error += " (no acknowledgement of step " + std::to_string(k) + " from: " + missing + ")";
+        return;
+      }
+      std::uint32_t want_events = 0;
+      pending_commands = 0;
+      bool end_requested = false;
+      for (const auto& a : *acks->At(k)) {
+        want_events += a.events();
+        pending_commands += a.commands();
+        total_rhs += a.rhs_evals();
+        if (a.status() == msg::ACK_ERROR) {
+          Fail("step " + std::to_string(k) + ": service " + std::string(ServiceName(static_cast<Service>(a.service()))) +
+               " failed: " + a.detail());
+        }
+        if (a.status() == msg::ACK_END_REQUESTED) end_requested = true;
+      }
+      if (status != "ok") return;
+      // Everything of step k must be in before it is recorded.
+      const bool all_in = WaitStep(
+          [&] {
+            return states->CountAt(k) >= nb && atmo->CountAt(k) >= nb && loads->CountAt(k) >= nb &&
+                   terrain->CountAt(k) >= nb && altim->CountAt(k) >= na && events->CountAt(k) >= want_events &&
+                   commands->CountAt(k) >= pending_commands;
+          },
+          k, "the samples of the step");
+      if (!all_in) return;
+      RecordStep(k);
+      for (const auto& e : *events->At(k)) {
+        AddEvent(e.step(), e.t_ns(), std::string(ServiceName(static_cast<Service>(e.source()))), e.name(), e.detail());
+      }
+      steps_done = k + 1;
+      t_end = t + dt;
+      if (params.rate > 0) {
+        const auto deadline = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(t + dt) / params.rate));
+        const auto now = Clock::now();
+        if (now > deadline) {
+          ++overruns;
+          max_lateness_s = std::max(max_lateness_s, std::chrono::duration<double>(now - deadline).count());
+          if (params.abort_on_overrun) {
+            Fail("step " + std::to_string(k) + " overran its real-time deadline (overrun_policy: abort)");
+            return;
+          }
+        }
+      }
+      // End conditions, on the state of step k.
+      const msg::BodyState* primary = nullptr;
+      const msg::TerrainHeight* ground = nullptr;
+      for (const auto& s : *states->At(k)) if (s.body_id() == params.bodies.front().id) primary = &s;
+      for (const auto& h : *terrain->At(k)) if (h.body_id() == params.bodies.front().id) ground = &h;
+      if (params.end == EndCondition::kTouchdown && ground && ground->height_above_terrain() <= 0.0) {
+        AddEvent(k, t, "orchestrator", "touchdown", params.bodies.front().name + " at " + std::to_string(primary->v_rel()) + " m/s");
+        end_reason = "touchdown";
+      } else if (params.end == EndCondition::kAltitude && primary && primary->alt() <= params.end_altitude) {
+        AddEvent(k, t, "orchestrator", "end_altitude", std::to_string(params.end_altitude) + " m");
+        end_reason = "altitude";
+      } else if (params.end == EndCondition::kTime && t + dt >= params.end_time) {
+        end_reason = "time";
+      } else if (end_requested) {
+        end_reason = "end requested by the state machine";
+      }
+      if (!end_reason.empty()) {
+        AddEvent(k, t, "orchestrator", "run_end", end_reason);
+        return;
+      }
+      if (params.time.max_time > 0 && t + dt >= params.time.max_time) {
+        Fail("max_time_s reached at t = " + std::to_string(ToSeconds(t + dt)) + " s before the end condition");
+        return;
+      }
+      const std::uint64_t keep = k;  // commands of k are needed by k+1 only
+      acks->EraseBefore(k + 1);
+      states->EraseBefore(k + 1);  // state k+1 already arrived for some; keep k+1 onwards
+      atmo->EraseBefore(k + 1);
+      loads->EraseBefore(k + 1);
+      terrain->EraseBefore(k + 1);
+      altim->EraseBefore(k + 1);
+      events->EraseBefore(k + 1);
+      commands->EraseBefore(keep);
+      machines->EraseBefore(k + 1);
+    }
+  }
+
+  void WriteSummary(double wall_s) {
+    nlohmann::json j;
+    j["run_id"] = opt.run_id;
+    j["scenario"] = params.name;
+    j["scenario_path"] = opt.scenario_path;
+    j["domain_id"] = opt.domain_id;
+    j["status"] = status;
+    j["error"] = error;
+    j["end_reason"] = end_reason;
+    j["seed"] = params.seed;
+    j["steps"] = steps_done;
+    j["dt_s"] = ToSeconds(params.time.dt);
+    j["simulated_s"] = ToSeconds(t_end);
+    j["wall_s"] = wall_s;
+    j["rate"] = params.rate;
+    j["overruns"] = overruns;
+    j["max_lateness_s"] = max_lateness_s;
+    j["rhs_evals"] = total_rhs;
+    nlohmann::json svc = nlohmann::json::array();
+    svc.push_back({{"name", "orchestrator"}, {"pid", ::getpid()}, {"host", HostName()}, {"state", "ok"}});
+    for (Service s : kSteppedServices) {
+      const auto it = services.find(static_cast<std::uint8_t>(s));
+      static const char* names[] = {"starting", "ready", "running", "stopped", "error"};
+      if (it == services.end()) {
+        svc.push_back({{"name", std::string(ServiceName(s))}, {"pid", nullptr}, {"host", nullptr}, {"state", "never seen"}});
+      } else {
+        svc.push_back({{"name", it->second.name}, {"pid", it->second.pid}, {"host", it->second.host},
+                       {"state", names[static_cast<int>(it->second.state)]}, {"detail", it->second.detail}});
+      }
+    }
+    j["services"] = svc;
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& e : timeline) {
+      ev.push_back({{"step", e.step}, {"t_s", ToSeconds(e.t)}, {"source", e.source}, {"name", e.name}, {"detail", e.detail}});
+    }
+    j["events"] = ev;
+    j["peak_deceleration_g"] = peak_g;
+    j["peak_deceleration_t_s"] = peak_g_t;
+    j["peak_dynamic_pressure_pa"] = peak_q;
+    j["peak_dynamic_pressure_t_s"] = peak_q_t;
+    const std::string path = (fs::path(opt.out_dir) / "summary.json").string();
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << j.dump(2) << "\n";
+    }
+    fs::rename(tmp, path);
+  }
+};
+
+Orchestrator::Orchestrator(OrchestratorOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->opt = std::move(options);
+  impl_->log = MakeServiceLogger("orchestrator", impl_->opt.run_id, impl_->opt.log_file, impl_->clock);
+}
+
+Orchestrator::~Orchestrator() = default;
+
+void Orchestrator::RequestStop() {
+  impl_->stop = true;
+  if (impl_->waiter) impl_->waiter->Wake();
+}
+
+void Orchestrator::ReportLost(const std::string& service, const std::string& detail) {
+  std::lock_guard<std::mutex> lock(impl_->lost_mutex);
+  impl_->lost_reports.emplace_back(service, detail);
+}
+
+int Orchestrator::Run() {
+  Impl& m = *impl_;
+  const auto wall0 = Clock::now();
+  fs::create_directories(m.opt.out_dir);
+  try {
+    m.Setup();
+    m.log->info("run {} on DDS domain {}", m.opt.run_id, m.opt.domain_id);
+    if (m.Startup()) {
+      m.SendControl(msg::RUN_START, "");
+      m.Loop();
+    }
+  } catch (const std::exception& e) {
+    m.Fail(e.what());
+  }
+  try {
+    if (m.control_w) m.SendControl(m.status == "ok" ? msg::RUN_STOP : msg::RUN_ABORT, m.error);
+    if (m.waiter) {
+      // Give services a moment to report they stopped (for the summary).
+      m.waiter->WaitUntil([&] {
+        for (Service s : kSteppedServices) {
+          auto it = m.services.find(static_cast<std::uint8_t>(s));
+          if (it != m.services.end() && (it->second.state == msg::STATE_RUNNING || it->second.state == msg::STATE_READY)) return false;
+        }
+        return true;
+      }, Clock::now() + std::chrono::milliseconds(500));
+    }
+    if (m.events_csv) {
+      for (auto& f : m.body_csv) f->Flush();
+      m.events_csv->Flush();
+    }
+    m.WriteSummary(std::chrono::duration<double>(Clock::now() - wall0).count());
+  } catch (const std::exception& e) {
+    m.log->error("cannot write the summary: {}", e.what());
+    return 1;
+  }
+  m.log->info("run {}: {} after {} steps", m.status, m.end_reason.empty() ? m.error : m.end_reason, m.steps_done);
+  return m.status == "ok" ? 0 : 1;
+}
+
+}  // namespace edl::orch

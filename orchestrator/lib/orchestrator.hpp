@@ -1,0 +1,43 @@
+// The orchestrator: distributes the run configuration, waits until every
+// service is ready and matched, then runs the lockstep (tick k, wait for the
+// five acknowledgements of k, tick k+1), paces it to the wall clock when asked,
+// records telemetry, detects lost services and writes the run summary.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "edl/log.hpp"
+
+namespace edl::orch {
+
+struct OrchestratorOptions {
+  int domain_id{0};
+  std::string run_id;
+  std::string out_dir;
+  std::string scenario_yaml;  // resolved scenario
+  std::string scenario_path;
+  double rate{-1.0};          // < 0: the scenario's run.rate
+  std::string log_file;
+  // Services started by `edl run` (pid, name) for the summary when they never report.
+};
+
+class Orchestrator {
+ public:
+  explicit Orchestrator(OrchestratorOptions options);
+  ~Orchestrator();
+  // Runs to the end; writes summary.json. Returns 0 if the run ended ok.
+  int Run();
+  void RequestStop();
+  // Tells the orchestrator that a service process is gone (from `edl run`,
+  // which sees its children exit before any DDS lease expires).
+  void ReportLost(const std::string& service, const std::string& detail);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace edl::orch

@@ -1,0 +1,37 @@
+// Whole-scenario validation: runs every service's parser over the scenario
+// and rejects unknown top-level keys, so `edl run` fails before anything
+// starts, naming file, line and key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "edl/config.hpp"
+#include "edl/scenario.hpp"
+
+namespace edl::orch {
+
+enum class EndCondition { kTouchdown, kAltitude, kTime };
+
+struct RunParams {
+  std::string name;
+  std::uint64_t seed{1};
+  TimeParams time;
+  double rate{0.0};               // 0 = as fast as possible; R = R x real time
+  bool abort_on_overrun{false};
+  double step_timeout_s{10.0};    // a step not acknowledged in this wall time fails the run
+  double startup_timeout_s{30.0};
+  EndCondition end{EndCondition::kTouchdown};
+  double end_altitude{0.0};       // [m] for kAltitude
+  SimTimeNs end_time{0};          // for kTime
+  std::vector<BodyInfo> bodies;
+  std::vector<std::string> altimeters;
+};
+
+// Validates the whole document (every service's section) and returns the
+// orchestrator's own parameters. Throws config::ConfigError.
+RunParams ValidateScenario(const config::Document& doc);
+// Parses only the orchestrator's part (for the orchestrator process).
+RunParams ParseRunParams(const config::Node& root);
+
+}  // namespace edl::orch

@@ -1,0 +1,4 @@
+add_library(edl_environment_node STATIC environment_node.cpp)
+edl_target_defaults(edl_environment_node)
+target_include_directories(edl_environment_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(edl_environment_node PUBLIC edl_common edl_atmosphere)

@@ -1,0 +1,4 @@
+add_library(edl_statemachine_node STATIC statemachine_node.cpp)
+edl_target_defaults(edl_statemachine_node)
+target_include_directories(edl_statemachine_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(edl_statemachine_node PUBLIC edl_common edl_statemachine_engine)
