@@ -16,7 +16,7 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # multi-host tests (network namespaces), process tools used by tests
-  iproute2 procps psmisc
+  iproute2 procps psmisc python3
 )
 
 missing=()

@@ -574,7 +574,7 @@ int Orchestrator::Run() {
           if (it != m.services.end() && (it->second.state == msg::STATE_RUNNING || it->second.state == msg::STATE_READY)) return false;
         }
         return true;
-      }, Clock::now() + std::chrono::milliseconds(500));
+      }, Clock::now() + std::chrono::milliseconds(200));
     }
     if (m.events_csv) {
       for (auto& f : m.body_csv) f->Flush();
