@@ -1,1 +1,4 @@
-# bench
+# Benchmarks: run by hand (bench/lockstep.sh), reported in docs/performance.md.
+add_executable(edl_bench_dds_roundtrip dds_roundtrip.cpp)
+edl_target_defaults(edl_bench_dds_roundtrip)
+target_link_libraries(edl_bench_dds_roundtrip PRIVATE edl_common)

@@ -133,6 +133,8 @@ struct Orchestrator::Impl {
   double peak_g{0}, peak_g_t{0}, peak_q{0}, peak_q_t{0};
   std::uint64_t total_rhs{0};
   std::string end_reason;
+  Clock::time_point loop_start{};
+  Clock::time_point loop_end{};
 
   void DrainStatus() {
     status_r->TakeAll([this](const msg::ServiceStatus& s) {
@@ -380,6 +382,7 @@ struct Orchestrator::Impl {
     const SimTimeNs dt = params.time.dt;
     std::uint32_t pending_commands = 0;
     const auto wall0 = Clock::now();
+    loop_start = wall0;
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
     for (std::uint64_t k = 0;; ++k) {
       const SimTimeNs t = static_cast<SimTimeNs>(k) * dt;
@@ -501,6 +504,9 @@ struct Orchestrator::Impl {
     j["overruns"] = overruns;
     j["max_lateness_s"] = max_lateness_s;
     j["rhs_evals"] = total_rhs;
+    const double loop_s = loop_start == Clock::time_point{} ? 0.0 : std::chrono::duration<double>(loop_end - loop_start).count();
+    j["loop_wall_s"] = loop_s;
+    j["steps_per_s"] = loop_s > 0 ? static_cast<double>(steps_done) / loop_s : 0.0;
     nlohmann::json svc = nlohmann::json::array();
     svc.push_back({{"name", "orchestrator"}, {"pid", ::getpid()}, {"host", HostName()}, {"state", "ok"}});
     for (Service s : kSteppedServices) {
@@ -560,6 +566,7 @@ int Orchestrator::Run() {
     if (m.Startup()) {
       m.SendControl(msg::RUN_START, "");
       m.Loop();
+      m.loop_end = Clock::now();
     }
   } catch (const std::exception& e) {
     m.Fail(e.what());
