@@ -17,9 +17,6 @@
 #include "edl_idl/run.h"
 #include "edl_idl/runPubSubTypes.h"
 
-namespace dds = edl::dds;
-namespace msg = edl::msg;
-namespace qos = edl::qos;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
@@ -27,15 +24,15 @@ int main(int argc, char** argv) {
   const int n = argc > 2 ? std::atoi(argv[2]) : 5000;
   const pid_t child = fork();
   if (child == 0) {
-    dds::Participant p(domain, "bench-echo");
-    dds::StepInbox<msg::Tick, msg::TickPubSubType> in(p, "bench/ping", qos::kStepReader, "bench");
-    dds::Writer<msg::StepAck, msg::StepAckPubSubType> out(p, "bench/pong", qos::kStepWriter);
-    dds::Waiter w;
+    edl::dds::Participant p(domain, "bench-echo");
+    edl::dds::StepInbox<edl::msg::Tick, edl::msg::TickPubSubType> in(p, "bench/ping", edl::qos::kStepReader, "bench");
+    edl::dds::Writer<edl::msg::StepAck, edl::msg::StepAckPubSubType> out(p, "bench/pong", edl::qos::kStepWriter);
+    edl::dds::Waiter w;
     w.AddInbox(in);
     for (int k = 0; k < n + 100; ++k) {
       const auto step = static_cast<std::uint64_t>(k);
       if (!w.WaitUntil([&] { return in.CountAt(step) > 0; }, Clock::now() + std::chrono::seconds(20))) return 1;
-      msg::StepAck a;
+      edl::msg::StepAck a;
       a.run_id("bench");
       a.step(step);
       out.Write(a);
@@ -44,10 +41,10 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     return 0;
   }
-  dds::Participant p(domain, "bench-ping");
-  dds::Writer<msg::Tick, msg::TickPubSubType> out(p, "bench/ping", qos::kStepWriter);
-  dds::StepInbox<msg::StepAck, msg::StepAckPubSubType> in(p, "bench/pong", qos::kStepReader, "bench");
-  dds::Waiter w;
+  edl::dds::Participant p(domain, "bench-ping");
+  edl::dds::Writer<edl::msg::Tick, edl::msg::TickPubSubType> out(p, "bench/ping", edl::qos::kStepWriter);
+  edl::dds::StepInbox<edl::msg::StepAck, edl::msg::StepAckPubSubType> in(p, "bench/pong", edl::qos::kStepReader, "bench");
+  edl::dds::Waiter w;
   w.AddInbox(in);
   const auto t0 = Clock::now();
   while ((out.Matched() < 1 || in.reader().Matched() < 1) && Clock::now() - t0 < std::chrono::seconds(20)) {
@@ -57,7 +54,7 @@ int main(int argc, char** argv) {
   std::vector<double> rtt;
   for (int k = 0; k < n + 100; ++k) {
     const auto step = static_cast<std::uint64_t>(k);
-    msg::Tick t;
+    edl::msg::Tick t;
     t.run_id("bench");
     t.step(step);
     const auto s = Clock::now();
