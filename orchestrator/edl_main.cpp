@@ -19,6 +19,7 @@
 #include "dynamics_node.hpp"
 #include "edl/config.hpp"
 #include "edl/domain.hpp"
+#include "edl/sys.hpp"
 #include "edl/topics.hpp"
 #include "environment_node.hpp"
 #include "instruments_node.hpp"
@@ -34,11 +35,6 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void OnSignal(int) { g_interrupted = 1; }
 
-fs::path ExecutableDir() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::current_path() : exe.parent_path();
-}
 
 std::string UtcStamp() {
   std::time_t now = std::time(nullptr);
@@ -216,7 +212,7 @@ int RunScenario(const RunArgs& a) {
   }
 
   // Multi-process: five services and the orchestrator, supervised here.
-  const fs::path bin = ExecutableDir();
+  const fs::path bin = edl::ExecutableDir();
   std::map<pid_t, std::string> children;
   const std::vector<std::string> common = {"--domain", std::to_string(lease->id()), "--run-id", run_id,
                                            "--startup-timeout", std::to_string(params.startup_timeout_s)};

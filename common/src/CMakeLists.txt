@@ -1,5 +1,5 @@
 # edl_common: configuration, logging, DDS helpers, the service-node lifecycle.
-add_library(edl_common STATIC config.cpp dds.cpp log.cpp domain.cpp node.cpp scenario.cpp)
+add_library(edl_common STATIC config.cpp dds.cpp log.cpp domain.cpp node.cpp scenario.cpp sys.cpp)
 edl_target_defaults(edl_common)
 target_link_libraries(edl_common PUBLIC edl_core edl_idl yaml-cpp spdlog::spdlog CLI11::CLI11 Threads::Threads)
 

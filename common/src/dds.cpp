@@ -1,4 +1,5 @@
 #include "edl/dds.hpp"
+#include "edl/sys.hpp"
 
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 
@@ -9,14 +10,6 @@
 namespace edl::dds {
 namespace fs = std::filesystem;
 using eprosima::fastrtps::types::ReturnCode_t;
-
-namespace {
-fs::path ExecutableDir() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::current_path() : exe.parent_path();
-}
-}  // namespace
 
 std::string QosProfilePath() {
   if (const char* env = std::getenv("EDL_QOS_FILE"); env != nullptr && *env != '\0') {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "edl/check.hpp"
+#include "edl/sys.hpp"
 
 #include <csignal>
 #include <pthread.h>
@@ -11,12 +12,6 @@
 
 namespace edl {
 namespace {
-
-std::string HostName() {
-  char buf[256] = {0};
-  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
-}
 
 constexpr auto kInputTimeout = std::chrono::seconds(30);
 

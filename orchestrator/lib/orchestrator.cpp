@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "edl/dds.hpp"
+#include "edl/sys.hpp"
 #include "edl/topics.hpp"
 #include "edl_idl/body.h"
 #include "edl_idl/bodyPubSubTypes.h"
@@ -36,12 +37,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-std::string HostName() {
-  char buf[256] = {0};
-  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
-}
 
 // Fixed-format numbers: the same double always prints the same bytes.
 void Num(std::string& line, double v) {
