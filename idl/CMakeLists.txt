@@ -2,6 +2,11 @@
 # generated code never enters the source tree.
 set(EDL_IDL_FILES run body environment terrain instruments command statemachine)
 set(EDL_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
+# run.idl includes the others; regenerate everything when any changes.
+set(EDL_IDL_DEPENDS)
+foreach(name IN LISTS EDL_IDL_FILES)
+  list(APPEND EDL_IDL_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+endforeach()
 file(MAKE_DIRECTORY ${EDL_IDL_OUT}/edl_idl)
 set(EDL_IDL_SOURCES)
 foreach(name IN LISTS EDL_IDL_FILES)
@@ -10,8 +15,8 @@ foreach(name IN LISTS EDL_IDL_FILES)
     ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.h ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.cxx)
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${FASTDDSGEN} -replace -d ${EDL_IDL_OUT}/edl_idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    COMMAND ${FASTDDSGEN} -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${EDL_IDL_OUT}/edl_idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl ${EDL_IDL_DEPENDS}
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   list(APPEND EDL_IDL_SOURCES ${EDL_IDL_OUT}/edl_idl/${name}.cxx ${EDL_IDL_OUT}/edl_idl/${name}PubSubTypes.cxx)

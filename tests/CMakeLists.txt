@@ -1,9 +1,12 @@
 # Loopback integration, end-to-end and fault tests. They run the built
 # executables; RUN_SERIAL keeps them from competing for the two cores.
 set(EDL_TEST_ENV "EDL_BIN=${CMAKE_BINARY_DIR}/bin;EDL_SOURCE=${CMAKE_SOURCE_DIR}")
-foreach(t e2e_pathfinder isolation kill_service bad_scenario)
+foreach(t e2e_pathfinder isolation bad_scenario)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 endforeach()
-add_test(NAME kill_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh dynamics)
-set_tests_properties(kill_dynamics PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+# Kill each service in turn: every one must be named, whatever its place in the step.
+foreach(s dynamics environment terrain instruments statemachine)
+  add_test(NAME kill_${s} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh ${s})
+  set_tests_properties(kill_${s} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+endforeach()

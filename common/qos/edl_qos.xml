@@ -11,13 +11,32 @@
     late-joining service or visualiser gets the current run config / status.
   * Commands and events: RELIABLE, VOLATILE, KEEP_LAST 256 (keyless topics; a
     burst of events within one step stays far below that).
+  * Step writers send no heartbeat with every sample (disable_heartbeat_piggyback)
+    but one every 100 ms: each piggybacked heartbeat made every reader answer
+    with an ACKNACK, doubling the messages per step. A sample lost on the way
+    is still repaired, within a heartbeat period.
+  * Transport: UDPv4 on the loopback interface only (discovery included). The
+    default transports (shared memory plus UDP on every interface) multicast
+    discovery out of every network interface of the host, which a run on one
+    host must not do; and on these machines loopback UDP measured faster than
+    shared memory for our small samples (docs/performance.md). A multi-host
+    profile names the lab interface instead.
   * Participant lease 1.5 s, announced every 0.25 s: a killed process is
     noticed by its peers well within the 2 s the run allows to report it.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>edl_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="edl_participant">
       <rtps>
+        <userTransports><transport_id>edl_udp_loopback</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
@@ -33,7 +52,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="edl_step_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>

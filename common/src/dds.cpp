@@ -134,7 +134,10 @@ void Waiter::DrainAll() {
 }
 
 bool Waiter::WaitUntil(const std::function<bool()>& pred, std::chrono::steady_clock::time_point deadline) {
-  DrainAll();
+  // Only readers whose condition triggered are drained: a reader that has
+  // data keeps its condition triggered until it is drained, so nothing waits
+  // unseen, and a wake-up costs one take per reader that has data, not one
+  // per reader attached.
   while (!pred()) {
     if (guard_.get_trigger_value()) return pred();
     const auto now = std::chrono::steady_clock::now();
@@ -144,7 +147,11 @@ bool Waiter::WaitUntil(const std::function<bool()>& pred, std::chrono::steady_cl
     const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(left / 1'000'000'000),
                                                  static_cast<uint32_t>(left % 1'000'000'000));
     waitset_.wait(active, timeout);
-    DrainAll();
+    for (fdds::Condition* c : active) {
+      for (std::size_t i = 0; i < conditions_.size(); ++i) {
+        if (conditions_[i] == c) drains_[i]();
+      }
+    }
   }
   return true;
 }

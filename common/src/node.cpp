@@ -26,20 +26,17 @@ ServiceNode::ServiceNode(Service service, NodeOptions options)
       *participant_, topics::kServiceStatus, qos::kConfigWriter);
   event_writer_ = std::make_unique<dds::Writer<msg::Event, msg::EventPubSubType>>(*participant_, topics::kEvent,
                                                                                  qos::kEventWriter);
-  ack_writer_ = std::make_unique<dds::Writer<msg::StepAck, msg::StepAckPubSubType>>(*participant_, topics::kStepAck,
+  ack_writer_ = std::make_unique<dds::Writer<msg::StepAck, msg::StepAckPubSubType>>(*participant_, AckTopic(service_),
                                                                                    qos::kStepWriter);
   config_reader_ = std::make_unique<dds::Reader<msg::RunConfig, msg::RunConfigPubSubType>>(
       *participant_, topics::kRunConfig, qos::kConfigReader);
   control_reader_ = std::make_unique<dds::Reader<msg::RunControl, msg::RunControlPubSubType>>(
       *participant_, topics::kRunControl, qos::kConfigReader);
-  ticks_ = std::make_unique<dds::StepInbox<msg::Tick, msg::TickPubSubType>>(*participant_, topics::kTick,
-                                                                           qos::kStepReader, options_.run_id);
-  waiter_->AddInbox(*ticks_);
   waiter_->Add(control_reader_->condition(), [this] {
     return control_reader_->TakeAll([this](const msg::RunControl& c) {
       if (c.run_id() != options_.run_id) return;
-      if (c.command() == msg::RUN_STOP) stop_seen_ = true;
-      if (c.command() == msg::RUN_ABORT) {
+      if (c.request() == msg::RUN_STOP) stop_seen_ = true;
+      if (c.request() == msg::RUN_ABORT) {
         abort_seen_ = true;
         abort_reason_ = c.reason();
       }
@@ -63,9 +60,22 @@ ServiceNode::ServiceNode(Service service, NodeOptions options)
       match_checks_.push_back({std::string(topics::kCommand) + " (reader)", 1, [raw] { return raw->reader().Matched(); }});
     }
   }
-  match_checks_.push_back({std::string(topics::kTick) + " (reader)", 1, [this] { return ticks_->reader().Matched(); }});
-  match_checks_.push_back({std::string(topics::kStepAck) + " (writer)", 1, [this] { return ack_writer_->Matched(); }});
-  match_checks_.push_back({std::string(topics::kEvent) + " (writer)", 1, [this] { return event_writer_->Matched(); }});
+  match_checks_.push_back({AckTopic(service_) + " (writer)", 1, [this] { return ack_writer_->Matched(); }});
+  // The acknowledgement of a service whose consumer we are (see AckConsumer):
+  // it starts our step; otherwise the tick does.
+  for (Service s : kSteppedServices) {
+    if (AckConsumer(s) != service_) continue;
+    upstream_ = std::make_unique<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>>(
+        *participant_, AckTopic(s), qos::kStepReader, options_.run_id);
+    waiter_->AddInbox(*upstream_);
+    match_checks_.push_back({AckTopic(s) + " (reader)", 1, [this] { return upstream_->reader().Matched(); }});
+  }
+  if (!upstream_) {
+    ticks_ = std::make_unique<dds::StepInbox<msg::Tick, msg::TickPubSubType>>(*participant_, topics::kTick,
+                                                                             qos::kStepReader, options_.run_id);
+    waiter_->AddInbox(*ticks_);
+    match_checks_.push_back({std::string(topics::kTick) + " (reader)", 1, [this] { return ticks_->reader().Matched(); }});
+  }
 }
 
 ServiceNode::~ServiceNode() = default;
@@ -117,7 +127,7 @@ void ServiceNode::PublishCommand(msg::Command& c) {
   c.source(static_cast<std::uint8_t>(service_));
   c.seq(command_sequence_++);
   command_writer_->Write(c);
-  ++commands_issued_;
+  ack_.issued().push_back(c);
 }
 
 void ServiceNode::PublishEvent(std::uint64_t step, SimTimeNs t, const std::string& name,
@@ -131,7 +141,7 @@ void ServiceNode::PublishEvent(std::uint64_t step, SimTimeNs t, const std::strin
   e.name(name);
   e.detail(detail);
   event_writer_->Write(e);
-  ++events_published_;
+  ack_.events().push_back(e);
 }
 
 void ServiceNode::WaitConfig(std::string& yaml, std::uint64_t& seed) {
@@ -192,17 +202,31 @@ int ServiceNode::Run() {
     log().info("ready on domain {}", options_.domain_id);
     bool running_reported = false;
     while (true) {
-      WaitFor([&] { return ticks_->CountAt(k) > 0; }, "the tick");
-      const msg::Tick tick = ticks_->At(k)->front();
-      ticks_->EraseBefore(k + 1);
+      upstream_ack_ = msg::StepAck();
+      if (upstream_) {
+        // Our step k starts on the upstream's acknowledgement of k, which
+        // carries the tick it ran on and the outputs we read.
+        WaitFor([&] { return upstream_->CountAt(k) > 0; }, "the upstream acknowledgement");
+        upstream_ack_ = upstream_->TakeFirst(k);
+        upstream_->EraseBefore(k + 1);
+        tick_.run_id(upstream_ack_.run_id());
+        tick_.step(k);
+        tick_.t_ns(upstream_ack_.t_ns());
+        tick_.dt_ns(upstream_ack_.dt_ns());
+        tick_.commands(upstream_ack_.commands_due());
+      } else {
+        WaitFor([&] { return ticks_->CountAt(k) > 0; }, "the tick");
+        tick_ = ticks_->TakeFirst(k);
+        ticks_->EraseBefore(k + 1);
+      }
+      const msg::Tick& tick = tick_;
       if (!running_reported) {
         PublishStatus(msg::STATE_RUNNING, k, "");
         running_reported = true;
       }
       clock_->Set(tick.t_ns());
       current_step_ = k;
-      commands_issued_ = 0;
-      events_published_ = 0;
+      ack_ = msg::StepAck();
       commands_now_.clear();
       // A service that does not subscribe to commands (the wiring says so) is
       // never their target.
@@ -214,30 +238,44 @@ int ServiceNode::Run() {
       }
       if (command_inbox_ && k > 0) command_inbox_->EraseBefore(k);
       const auto t0 = std::chrono::steady_clock::now();
-      msg::StepAck ack;
+      msg::StepAck& ack = ack_;
       ack.run_id(options_.run_id);
       ack.step(k);
       ack.service(static_cast<std::uint8_t>(service_));
-      try {
-        const bool end = Step(k, tick.t_ns(), tick.dt_ns());
-        ack.status(end ? msg::ACK_END_REQUESTED : msg::ACK_OK);
-      } catch (const RunAborted&) {
-        throw;
-      } catch (const std::exception& e) {
-        ack.status(msg::ACK_ERROR);
-        ack.detail(e.what());
-        log().error("step {} failed: {}", k, e.what());
+      msg::ServiceReport report;
+      report.service(static_cast<std::uint8_t>(service_));
+      ack.t_ns(tick.t_ns());
+      ack.dt_ns(tick.dt_ns());
+      ack.commands_due(tick.commands());
+      bool upstream_failed = false;
+      for (const auto& r : upstream_ack_.reports()) upstream_failed = upstream_failed || r.status() == msg::ACK_ERROR;
+      if (upstream_failed) {
+        // Nothing to compute from; the forwarded report names the failure.
+        report.status(msg::ACK_OK);
+        report.detail("step skipped: upstream service failed");
+      } else {
+        try {
+          const bool end = Step(k, tick.t_ns(), tick.dt_ns());
+          report.status(end ? msg::ACK_END_REQUESTED : msg::ACK_OK);
+        } catch (const RunAborted&) {
+          throw;
+        } catch (const std::exception& e) {
+          report.status(msg::ACK_ERROR);
+          report.detail(e.what());
+          log().error("step {} failed: {}", k, e.what());
+        }
       }
       std::uint32_t rhs = 0, sub = 0;
       Effort(rhs, sub);
-      ack.rhs_evals(rhs);
-      ack.substeps(sub);
-      ack.commands(commands_issued_);
-      ack.events(events_published_);
-      ack.compute_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+      report.rhs_evals(rhs);
+      report.substeps(sub);
+      report.commands(static_cast<std::uint32_t>(ack.issued().size()));
+      report.compute_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+      ack.reports().push_back(report);
+      if (upstream_) ForwardUpstream(ack);
       ack_writer_->Write(ack);
-      if (ack.status() == msg::ACK_ERROR) {
-        PublishStatus(msg::STATE_ERROR, k, ack.detail());
+      if (report.status() == msg::ACK_ERROR) {
+        PublishStatus(msg::STATE_ERROR, k, report.detail());
         // Wait for the orchestrator to end the run (it has our error).
         try {
           WaitFor([] { return false; }, "the end of the run");
@@ -264,6 +302,22 @@ int ServiceNode::Run() {
     }
     return 1;
   }
+}
+
+void ServiceNode::ForwardUpstream(msg::StepAck& ack) {
+  msg::StepAck& up = upstream_ack_;
+  auto append = [](auto& to, auto& from) {
+    for (auto& x : from) to.push_back(std::move(x));
+  };
+  append(ack.reports(), up.reports());
+  append(ack.states(), up.states());
+  append(ack.loads(), up.loads());
+  append(ack.atmosphere(), up.atmosphere());
+  append(ack.terrain(), up.terrain());
+  append(ack.altimeters(), up.altimeters());
+  append(ack.machines(), up.machines());
+  append(ack.events(), up.events());
+  append(ack.issued(), up.issued());
 }
 
 int RunServiceMain(int argc, char** argv, Service service,

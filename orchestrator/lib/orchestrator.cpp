@@ -30,6 +30,7 @@
 #include "edl_idl/statemachinePubSubTypes.h"
 #include "edl_idl/terrain.h"
 #include "edl_idl/terrainPubSubTypes.h"
+#include "dynamics_node.hpp"
 #include "scenario_check.hpp"
 
 namespace edl::orch {
@@ -88,16 +89,19 @@ struct Orchestrator::Impl {
   std::unique_ptr<dds::Writer<msg::Tick, msg::TickPubSubType>> tick_w;
   std::unique_ptr<dds::Writer<msg::RunControl, msg::RunControlPubSubType>> control_w;
   std::unique_ptr<dds::Writer<msg::RunConfig, msg::RunConfigPubSubType>> config_w;
-  std::unique_ptr<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>> acks;
+  // Acknowledgements of the services whose consumer is the orchestrator (the
+  // others arrive forwarded inside them), in service order.
+  std::vector<std::unique_ptr<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>>> acks;
   std::unique_ptr<dds::Reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>> status_r;
-  std::unique_ptr<dds::StepInbox<msg::BodyState, msg::BodyStatePubSubType>> states;
-  std::unique_ptr<dds::StepInbox<msg::BodyLoads, msg::BodyLoadsPubSubType>> loads;
-  std::unique_ptr<dds::StepInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>> atmo;
-  std::unique_ptr<dds::StepInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>> terrain;
-  std::unique_ptr<dds::StepInbox<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>> altim;
-  std::unique_ptr<dds::StepInbox<msg::Event, msg::EventPubSubType>> events;
-  std::unique_ptr<dds::StepInbox<msg::Command, msg::CommandPubSubType>> commands;
-  std::unique_ptr<dds::StepInbox<msg::MachineStatus, msg::MachineStatusPubSubType>> machines;
+  // The outputs of one step, gathered from the five acknowledgements.
+  struct StepData {
+    std::vector<msg::BodyState> next_states;  // step k+1
+    std::vector<msg::BodyLoads> loads;
+    std::vector<msg::AtmosphereSample> atmosphere;
+    std::vector<msg::TerrainHeight> terrain;
+    std::vector<msg::AltimeterMeasurement> altimeters;
+  };
+  std::vector<msg::BodyState> states;  // BodyState of the step being run, body id order
 
   struct ServiceRecord {
     std::string name;
@@ -130,6 +134,7 @@ struct Orchestrator::Impl {
   std::string end_reason;
   Clock::time_point loop_start{};
   Clock::time_point loop_end{};
+  Clock::time_point last_flush{};
 
   void DrainStatus() {
     status_r->TakeAll([this](const msg::ServiceStatus& s) {
@@ -204,20 +209,15 @@ struct Orchestrator::Impl {
       DrainStatus();
       return std::size_t{0};
     });
-    auto inbox = [this](auto& ptr, const char* topic, const char* profile) {
-      using I = typename std::remove_reference_t<decltype(ptr)>::element_type;
-      ptr = std::make_unique<I>(*participant, topic, profile, opt.run_id);
-      waiter->AddInbox(*ptr);
-    };
-    inbox(acks, topics::kStepAck, qos::kStepReader);
-    inbox(states, topics::kBodyState, qos::kStepReader);
-    inbox(loads, topics::kBodyLoads, qos::kStepReader);
-    inbox(atmo, topics::kAtmosphere, qos::kStepReader);
-    inbox(terrain, topics::kTerrainHeight, qos::kStepReader);
-    inbox(altim, topics::kAltimeter, qos::kStepReader);
-    inbox(events, topics::kEvent, qos::kEventReader);
-    inbox(commands, topics::kCommand, qos::kEventReader);
-    inbox(machines, topics::kMachineStatus, qos::kStepReader);
+    for (Service s : kSteppedServices) {
+      if (AckConsumer(s) != Service::kOrchestrator) continue;
+      acks.push_back(std::make_unique<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>>(*participant, AckTopic(s),
+                                                                                          qos::kStepReader, opt.run_id));
+      waiter->AddInbox(*acks.back());
+    }
+    // Tick(0) carries the initial states, from the dynamics library's own
+    // function (the same one the dynamics node starts from).
+    states = dyn::InitialBodyStates(dyn::ParseDynamicsConfig(config::RootOf(doc)), opt.run_id);
     OpenOutputs();
   }
 
@@ -225,7 +225,7 @@ struct Orchestrator::Impl {
     msg::RunControl rc;
     rc.run_id(opt.run_id);
     rc.step(steps_done);
-    rc.command(c);
+    rc.request(c);
     rc.reason(reason);
     control_w->Write(rc);
   }
@@ -269,14 +269,15 @@ struct Orchestrator::Impl {
       }
       const std::string missing = MissingServices(msg::STATE_READY);
       const int ticks_matched = tick_w->Matched();
-      if (missing.empty() && ticks_matched >= 5 && acks->reader().Matched() >= 5 &&
-          states->reader().Matched() >= 1 && atmo->reader().Matched() >= 1 && terrain->reader().Matched() >= 1 &&
-          altim->reader().Matched() >= 1 && loads->reader().Matched() >= 1) {
+      bool acks_matched = true;
+      for (const auto& a : acks) acks_matched = acks_matched && a->reader().Matched() >= 1;
+      const int tick_readers = SubscriberCount(topics::kTick);
+      if (missing.empty() && ticks_matched >= tick_readers && acks_matched) {
         return true;
       }
       if (Clock::now() >= deadline) {
         Fail("start-up timed out after " + std::to_string(params.startup_timeout_s) + " s: " +
-             (missing.empty() ? "orchestrator topics not matched (tick readers " + std::to_string(ticks_matched) + "/5)" : missing));
+             (missing.empty() ? "orchestrator topics not matched (tick readers " + std::to_string(ticks_matched) + "/" + std::to_string(SubscriberCount(topics::kTick)) + ")" : missing));
         return false;
       }
       waiter->WaitUntil([] { return false; }, Clock::now() + std::chrono::milliseconds(20));
@@ -311,18 +312,18 @@ struct Orchestrator::Impl {
     }
   }
 
-  void RecordStep(std::uint64_t k) {
+  void RecordStep(const StepData& d) {
     for (std::size_t i = 0; i < params.bodies.size(); ++i) {
       const std::uint32_t id = params.bodies[i].id;
       const msg::BodyState* s = nullptr;
       const msg::AtmosphereSample* a = nullptr;
       const msg::BodyLoads* l = nullptr;
       const msg::TerrainHeight* h = nullptr;
-      for (const auto& x : *states->At(k)) if (x.body_id() == id) s = &x;
-      for (const auto& x : *atmo->At(k)) if (x.body_id() == id) a = &x;
-      for (const auto& x : *loads->At(k)) if (x.body_id() == id) l = &x;
-      for (const auto& x : *terrain->At(k)) if (x.body_id() == id) h = &x;
-      if (!s || !a || !l || !h) continue;
+      for (const auto& x : states) if (x.body_id() == id) s = &x;
+      for (const auto& x : d.atmosphere) if (x.body_id() == id) a = &x;
+      for (const auto& x : d.loads) if (x.body_id() == id) l = &x;
+      for (const auto& x : d.terrain) if (x.body_id() == id) h = &x;
+      if (!s || !a || !l || !h) throw std::runtime_error("step outputs incomplete for body " + params.bodies[i].name);
       const double ts = ToSeconds(s->t_ns());
       std::string line;
       line.reserve(320);
@@ -348,14 +349,13 @@ struct Orchestrator::Impl {
       for (int j = 0; j < 3; ++j) col(s->v_NB_N()[j]);
       col(s->mass());
       body_csv[i]->Row(line);
-      body_csv[i]->Flush();
       if (i == 0) {
         if (l->accel_g() > peak_g) { peak_g = l->accel_g(); peak_g_t = ts; }
         if (a->qbar() > peak_q) { peak_q = a->qbar(); peak_q_t = ts; }
       }
     }
     for (std::size_t j = 0; j < params.altimeters.size(); ++j) {
-      for (const auto& m : *altim->At(k)) {
+      for (const auto& m : d.altimeters) {
         if (m.instrument_name() != params.altimeters[j]) continue;
         std::string line;
         Num(line, ToSeconds(m.t_ns()));
@@ -366,16 +366,29 @@ struct Orchestrator::Impl {
         line += ',';
         Num(line, m.sigma());
         alt_csv[j]->Row(line);
-        alt_csv[j]->Flush();
       }
     }
+    // Flushed at least every 100 ms of wall time, and at the end of any run,
+    // so a run that fails keeps every completed step; a write per step would
+    // cost a system call per file per step.
+    const auto now = Clock::now();
+    if (now - last_flush > std::chrono::milliseconds(100)) {
+      FlushAll();
+      last_flush = now;
+    }
+  }
+
+  void FlushAll() {
+    for (auto& f : body_csv) f->Flush();
+    for (auto& f : alt_csv) f->Flush();
+    if (events_csv) events_csv->Flush();
   }
 
   void Loop() {
     const std::size_t nb = params.bodies.size();
-    const std::size_t na = params.altimeters.size();
     const SimTimeNs dt = params.time.dt;
     std::uint32_t pending_commands = 0;
+    StepData prev;  // outputs of step k-1, relayed in Tick(k)
     const auto wall0 = Clock::now();
     loop_start = wall0;
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
@@ -392,44 +405,66 @@ struct Orchestrator::Impl {
       tick.t_ns(t);
       tick.dt_ns(dt);
       tick.commands(pending_commands);
+      tick.bodies(states);
+      tick.prev_loads(prev.loads);
+      tick.prev_atmosphere(prev.atmosphere);
+      tick.prev_terrain(prev.terrain);
+      tick.prev_altimeters(prev.altimeters);
       tick_w->Write(tick);
-      if (!WaitStep([&] { return acks->CountAt(k) >= 5; }, k, "acknowledgements")) {
+      const auto all_acked = [&] {
+        for (const auto& a : acks) if (a->CountAt(k) == 0) return false;
+        return true;
+      };
+      if (!WaitStep(all_acked, k, "acknowledgements")) {
         std::string missing;
-        for (Service s : kSteppedServices) {
-          bool got = false;
-          if (acks->At(k)) for (const auto& a : *acks->At(k)) got = got || a.service() == static_cast<std::uint8_t>(s);
-          if (!got) missing += (missing.empty() ? "" : ", ") + std::string(ServiceName(s));
+        for (const auto& a : acks) {
+          if (a->CountAt(k) > 0) continue;
+          missing += (missing.empty() ? "" : ", ") + a->reader().topic();
         }
-        error += " (no acknowledgement of step " + std::to_string(k) + " from: " + missing + ")";
+        error += " (no acknowledgement of step " + std::to_string(k) + " on: " + missing + ")";
         return;
       }
-      std::uint32_t want_events = 0;
+      // Service order, so the timeline does not depend on arrival order.
+      std::vector<msg::StepAck> step_acks;
+      for (auto& a : acks) {
+        step_acks.push_back(a->TakeFirst(k));
+        a->EraseBefore(k + 1);
+      }
+      StepData d;
       pending_commands = 0;
       bool end_requested = false;
-      for (const auto& a : *acks->At(k)) {
-        want_events += a.events();
-        pending_commands += a.commands();
-        total_rhs += a.rhs_evals();
-        if (a.status() == msg::ACK_ERROR) {
-          Fail("step " + std::to_string(k) + ": service " + std::string(ServiceName(static_cast<Service>(a.service()))) +
-               " failed: " + a.detail());
+      std::size_t reported = 0;
+      for (auto& a : step_acks) {
+        for (const auto& r : a.reports()) {
+          ++reported;
+          pending_commands += r.commands();
+          total_rhs += r.rhs_evals();
+          if (r.status() == msg::ACK_ERROR) {
+            Fail("step " + std::to_string(k) + ": service " + std::string(ServiceName(static_cast<Service>(r.service()))) +
+                 " failed: " + r.detail());
+          }
+          if (r.status() == msg::ACK_END_REQUESTED) end_requested = true;
         }
-        if (a.status() == msg::ACK_END_REQUESTED) end_requested = true;
+        for (auto& x : a.states()) d.next_states.push_back(std::move(x));
+        for (auto& x : a.loads()) d.loads.push_back(std::move(x));
+        for (auto& x : a.atmosphere()) d.atmosphere.push_back(std::move(x));
+        for (auto& x : a.terrain()) d.terrain.push_back(std::move(x));
+        for (auto& x : a.altimeters()) d.altimeters.push_back(std::move(x));
+        for (const auto& e : a.events()) {
+          AddEvent(e.step(), e.t_ns(), std::string(ServiceName(static_cast<Service>(e.source()))), e.name(), e.detail());
+        }
       }
       if (status != "ok") return;
-      // Everything of step k must be in before it is recorded.
-      const bool all_in = WaitStep(
-          [&] {
-            return states->CountAt(k) >= nb && atmo->CountAt(k) >= nb && loads->CountAt(k) >= nb &&
-                   terrain->CountAt(k) >= nb && altim->CountAt(k) >= na && events->CountAt(k) >= want_events &&
-                   commands->CountAt(k) >= pending_commands;
-          },
-          k, "the samples of the step");
-      if (!all_in) return;
-      RecordStep(k);
-      for (const auto& e : *events->At(k)) {
-        AddEvent(e.step(), e.t_ns(), std::string(ServiceName(static_cast<Service>(e.source()))), e.name(), e.detail());
+      if (reported != 5) {
+        Fail("step " + std::to_string(k) + ": " + std::to_string(reported) + " of 5 services reported");
+        return;
       }
+      if (d.next_states.size() != nb) {
+        Fail("step " + std::to_string(k) + ": the dynamics acknowledged " + std::to_string(d.next_states.size()) +
+             " body states, expected " + std::to_string(nb));
+        return;
+      }
+      RecordStep(d);
       steps_done = k + 1;
       t_end = t + dt;
       if (params.rate > 0) {
@@ -444,15 +479,14 @@ struct Orchestrator::Impl {
           }
         }
       }
-      // End conditions, on the state of step k.
-      const msg::BodyState* primary = nullptr;
+      // End conditions, on the state of step k (states[0] is the first body).
+      const msg::BodyState& primary = states.front();
       const msg::TerrainHeight* ground = nullptr;
-      for (const auto& s : *states->At(k)) if (s.body_id() == params.bodies.front().id) primary = &s;
-      for (const auto& h : *terrain->At(k)) if (h.body_id() == params.bodies.front().id) ground = &h;
+      for (const auto& h : d.terrain) if (h.body_id() == primary.body_id()) ground = &h;
       if (params.end == EndCondition::kTouchdown && ground && ground->height_above_terrain() <= 0.0) {
-        AddEvent(k, t, "orchestrator", "touchdown", params.bodies.front().name + " at " + std::to_string(primary->v_rel()) + " m/s");
+        AddEvent(k, t, "orchestrator", "touchdown", primary.body_name() + " at " + std::to_string(primary.v_rel()) + " m/s");
         end_reason = "touchdown";
-      } else if (params.end == EndCondition::kAltitude && primary && primary->alt() <= params.end_altitude) {
+      } else if (params.end == EndCondition::kAltitude && primary.alt() <= params.end_altitude) {
         AddEvent(k, t, "orchestrator", "end_altitude", std::to_string(params.end_altitude) + " m");
         end_reason = "altitude";
       } else if (params.end == EndCondition::kTime && t + dt >= params.end_time) {
@@ -468,16 +502,10 @@ struct Orchestrator::Impl {
         Fail("max_time_s reached at t = " + std::to_string(ToSeconds(t + dt)) + " s before the end condition");
         return;
       }
-      const std::uint64_t keep = k;  // commands of k are needed by k+1 only
-      acks->EraseBefore(k + 1);
-      states->EraseBefore(k + 1);  // state k+1 already arrived for some; keep k+1 onwards
-      atmo->EraseBefore(k + 1);
-      loads->EraseBefore(k + 1);
-      terrain->EraseBefore(k + 1);
-      altim->EraseBefore(k + 1);
-      events->EraseBefore(k + 1);
-      commands->EraseBefore(keep);
-      machines->EraseBefore(k + 1);
+      states = std::move(d.next_states);
+      prev = std::move(d);
+      std::sort(states.begin(), states.end(),
+                [](const msg::BodyState& a, const msg::BodyState& b) { return a.body_id() < b.body_id(); });
     }
   }
 
@@ -578,10 +606,7 @@ int Orchestrator::Run() {
         return true;
       }, Clock::now() + std::chrono::milliseconds(200));
     }
-    if (m.events_csv) {
-      for (auto& f : m.body_csv) f->Flush();
-      m.events_csv->Flush();
-    }
+    m.FlushAll();
     m.WriteSummary(std::chrono::duration<double>(Clock::now() - wall0).count());
   } catch (const std::exception& e) {
     m.log->error("cannot write the summary: {}", e.what());

@@ -206,6 +206,13 @@ class StepInbox {
     auto it = by_step_.find(step);
     return it == by_step_.end() ? &kNone : &it->second;
   }
+  // Moves out the first sample of step k (which must exist).
+  T TakeFirst(std::uint64_t step) {
+    auto& v = by_step_.at(step);
+    T out = std::move(v.front());
+    v.erase(v.begin());
+    return out;
+  }
   std::size_t CountAt(std::uint64_t step) const {
     auto it = by_step_.find(step);
     return it == by_step_.end() ? 0 : it->second.size();
@@ -237,8 +244,9 @@ class Waiter {
   void AddInbox(I& inbox) {
     Add(inbox.reader().condition(), [&inbox] { return inbox.Drain(); });
   }
-  // Drains, then waits until pred() holds (draining on every wake-up), the
-  // deadline passes (returns false) or Wake() is called (returns pred()).
+  // Waits until pred() holds (draining the readers that have data on every
+  // wake-up), the deadline passes (returns false) or Wake() is called
+  // (returns pred()).
   bool WaitUntil(const std::function<bool()>& pred, std::chrono::steady_clock::time_point deadline);
   void DrainAll();
   void Wake();  // thread-safe

@@ -4,7 +4,8 @@
 //   3. wait until every reader and writer it owns is matched with the peers
 //      the wiring table (topics.hpp) gives it, then report READY;
 //   4. for each Tick k: Step(k) reads the samples of step k, publishes its
-//      outputs tagged k, then the node acknowledges k;
+//      outputs tagged k (and copies them into the acknowledgement), then the
+//      node acknowledges k;
 //   5. on RunControl STOP/ABORT, on the loss of the orchestrator, or on
 //      SIGINT/SIGTERM: report STOPPED (or ERROR) and return.
 // A node is a class; its process main is a few lines, and `edl run
@@ -94,6 +95,19 @@ class ServiceNode {
   // aborted meanwhile, or after the step timeout (a lost upstream service).
   void WaitFor(const std::function<bool()>& pred, const char* what);
 
+  // The acknowledgement being built for the current step: a node appends a
+  // copy of each output it publishes (the orchestrator records from it).
+  msg::StepAck& Ack() { return ack_; }
+
+  // The acknowledgement of step k from the service whose consumer this one is
+  // (AckConsumer in topics.hpp), with that service's outputs; empty otherwise.
+  const msg::StepAck& UpstreamAck() const { return upstream_ack_; }
+
+  // The body states of the current step k, carried by the tick.
+  const std::vector<msg::BodyState>& Bodies() const { return tick_.bodies(); }
+  // The tick itself (with the relayed outputs of step k-1).
+  const msg::Tick& CurrentTick() const { return tick_; }
+
   // Commands that take effect at the current step k and are addressed to this
   // service (waits until all commands the tick announced have arrived).
   const std::vector<msg::Command>& Commands() const { return commands_now_; }
@@ -114,6 +128,7 @@ class ServiceNode {
     int expected;
     std::function<int()> matched;
   };
+  void ForwardUpstream(msg::StepAck& ack);
   void PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail);
   bool StopOrAbortSeen();
   void WaitConfig(std::string& yaml, std::uint64_t& seed);
@@ -134,8 +149,6 @@ class ServiceNode {
   std::unique_ptr<dds::StepInbox<msg::Command, msg::CommandPubSubType>> command_inbox_;
   std::unique_ptr<dds::Writer<msg::Command, msg::CommandPubSubType>> command_writer_;
   std::vector<msg::Command> commands_now_;
-  std::uint32_t commands_issued_{0};
-  std::uint32_t events_published_{0};
   std::uint32_t command_sequence_{0};
   std::vector<MatchCheck> match_checks_;
   std::atomic<bool> stop_requested_{false};
@@ -144,6 +157,10 @@ class ServiceNode {
   std::string abort_reason_;
   std::uint32_t event_sequence_{0};
   std::uint64_t current_step_{0};
+  msg::Tick tick_;
+  msg::StepAck ack_;
+  msg::StepAck upstream_ack_;
+  std::unique_ptr<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>> upstream_;
 };
 
 // Parses the common service command line (--domain, --run-id, --log) and runs

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -40,7 +41,7 @@ inline constexpr Service kSteppedServices[] = {Service::kDynamics, Service::kEnv
 
 namespace topics {
 inline constexpr char kTick[] = "edl/run/tick";
-inline constexpr char kStepAck[] = "edl/run/ack";
+inline constexpr char kStepAckPrefix[] = "edl/run/ack/";  // + service name
 inline constexpr char kRunControl[] = "edl/run/control";
 inline constexpr char kRunConfig[] = "edl/run/config";
 inline constexpr char kServiceStatus[] = "edl/service/status";
@@ -65,26 +66,43 @@ inline constexpr char kEventWriter[] = "edl_event_writer";  // reliable, volatil
 inline constexpr char kEventReader[] = "edl_event_reader";
 }  // namespace qos
 
+// The acknowledgement of service s goes to AckConsumer(s) only: a service
+// whose outputs one other service needs first hands its ack (with those
+// outputs) to that service, which forwards it; the rest go to the orchestrator.
+inline constexpr Service AckConsumer(Service s) {
+  switch (s) {
+    case Service::kEnvironment: return Service::kDynamics;
+    case Service::kTerrain: return Service::kInstruments;
+    default: return Service::kOrchestrator;
+  }
+}
+inline std::string AckTopic(Service s) { return std::string(topics::kStepAckPrefix) + std::string(ServiceName(s)); }
+
 struct TopicWiring {
   std::string_view name;
   Service publisher;
   std::vector<Service> subscribers;
 };
 
-// Who publishes and who subscribes, for the start-up match check.
+// Who publishes and who subscribes inside the simulator, for the start-up
+// match check. The orchestrator reads the outputs it records from the step
+// acknowledgements (which carry copies), so it subscribes to no data topic;
+// topics with no subscriber here are published for external visualisers.
 inline const std::vector<TopicWiring>& Wiring() {
   using S = Service;
   static const std::vector<TopicWiring> w = {
-      {topics::kTick, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
+      // The dynamics and the instruments are not ticked: they start step k on
+      // their upstream's acknowledgement of k (see AckConsumer).
+      {topics::kTick, S::kOrchestrator, {S::kEnvironment, S::kTerrain, S::kStatemachine}},
       {topics::kRunControl, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
       {topics::kRunConfig, S::kOrchestrator, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kStatemachine}},
-      {topics::kBodyState, S::kDynamics, {S::kEnvironment, S::kTerrain, S::kStatemachine, S::kOrchestrator}},
-      {topics::kBodyLoads, S::kDynamics, {S::kStatemachine, S::kOrchestrator}},
-      {topics::kAtmosphere, S::kEnvironment, {S::kDynamics, S::kStatemachine, S::kOrchestrator}},
-      {topics::kTerrainHeight, S::kTerrain, {S::kInstruments, S::kStatemachine, S::kOrchestrator}},
-      {topics::kAltimeter, S::kInstruments, {S::kStatemachine, S::kOrchestrator}},
-      {topics::kCommand, S::kStatemachine, {S::kDynamics, S::kEnvironment, S::kTerrain, S::kInstruments, S::kOrchestrator}},
-      {topics::kMachineStatus, S::kStatemachine, {S::kOrchestrator}},
+      {topics::kBodyState, S::kDynamics, {}},
+      {topics::kBodyLoads, S::kDynamics, {}},
+      {topics::kAtmosphere, S::kEnvironment, {}},
+      {topics::kTerrainHeight, S::kTerrain, {}},
+      {topics::kAltimeter, S::kInstruments, {}},
+      {topics::kCommand, S::kStatemachine, {S::kDynamics, S::kInstruments}},
+      {topics::kMachineStatus, S::kStatemachine, {}},
   };
   return w;
 }

@@ -94,7 +94,6 @@ void DynamicsNode::Configure(const config::Node& scenario, std::uint64_t /*seed*
     b.deploy_time.assign(bc.model.parachutes.size(), std::numeric_limits<double>::quiet_NaN());
     bodies_.push_back(std::move(b));
   }
-  atmosphere_ = MakeInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>(topics::kAtmosphere, qos::kStepReader, 1);
   state_writer_ = MakeWriter<msg::BodyState, msg::BodyStatePubSubType>(topics::kBodyState, qos::kStepWriter,
                                                                        SubscriberCount(topics::kBodyState));
   loads_writer_ = MakeWriter<msg::BodyLoads, msg::BodyLoadsPubSubType>(topics::kBodyLoads, qos::kStepWriter,
@@ -103,41 +102,53 @@ void DynamicsNode::Configure(const config::Node& scenario, std::uint64_t /*seed*
              config_.bodies.empty() ? 0 : config_.bodies.front().model.substeps);
 }
 
-void DynamicsNode::PublishState(std::uint64_t step, SimTimeNs t, const Body& b) {
-  const Kinematics kin = ComputeKinematics(b.state.p_N, b.state.v_N, ToSeconds(t), config_.planet);
+msg::BodyState MakeBodyState(const PlanetParams& planet, const BodyConfig& body, const PointMassState& state,
+                             std::uint64_t step, SimTimeNs t, const std::string& run_id) {
+  const Kinematics kin = ComputeKinematics(state.p_N, state.v_N, ToSeconds(t), planet);
   msg::BodyState s;
-  s.run_id(run_id());
+  s.run_id(run_id);
   s.step(step);
   s.t_ns(t);
-  s.body_id(b.config.id);
-  s.body_name(b.config.name);
+  s.body_id(body.id);
+  s.body_name(body.name);
   s.active(true);
   for (int i = 0; i < 3; ++i) {
-    s.p_NB_N()[i] = b.state.p_N[i];
-    s.v_NB_N()[i] = b.state.v_N[i];
+    s.p_NB_N()[i] = state.p_N[i];
+    s.v_NB_N()[i] = state.v_N[i];
     s.p_PB_P()[i] = kin.p_P[i];
     s.v_PB_P()[i] = kin.v_P[i];
     s.w_NB_B()[i] = 0.0;
   }
   // 3-DOF: the body frame is not propagated; attitude reported as identity in N.
-  const Quat q_PN(RotationNP(config_.planet.rotation_rate * ToSeconds(t)).transpose());
+  const Quat q_PN(RotationNP(planet.rotation_rate * ToSeconds(t)).transpose());
   s.q_NB() = {1.0, 0.0, 0.0, 0.0};
   s.q_PB() = {q_PN.w(), q_PN.x(), q_PN.y(), q_PN.z()};
-  s.mass(b.state.mass);
+  s.mass(state.mass);
   s.lat_deg(kin.lat * kRadToDeg);
   s.lon_deg(kin.lon * kRadToDeg);
   s.alt(kin.alt);
   s.v_rel(kin.v_rel);
   s.fpa_deg(kin.fpa * kRadToDeg);
   s.azimuth_deg(kin.azimuth * kRadToDeg);
+  return s;
+}
+
+std::vector<msg::BodyState> InitialBodyStates(const DynamicsConfig& config, const std::string& run_id) {
+  std::vector<msg::BodyState> out;
+  for (const auto& b : config.bodies) {
+    out.push_back(MakeBodyState(config.planet, b, InitialInertialState(b.initial, b.mass), 0, 0, run_id));
+  }
+  return out;
+}
+
+void DynamicsNode::PublishState(std::uint64_t step, SimTimeNs t, const Body& b) {
+  const msg::BodyState s = MakeBodyState(config_.planet, b.config, b.state, step, t, run_id());
   state_writer_->Write(s);
+  Ack().states().push_back(s);
 }
 
 bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
   const double ts = ToSeconds(t);
-  if (k == 0) {
-    for (const auto& b : bodies_) PublishState(0, t, b);
-  }
   for (const msg::Command& c : Commands()) {
     if (c.kind() == msg::CMD_DEPLOY) {
       bool found = false;
@@ -156,9 +167,8 @@ bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
       throw std::runtime_error("dynamics cannot execute command kind " + std::to_string(static_cast<int>(c.kind())));
     }
   }
-  const std::size_t n = bodies_.size();
-  WaitFor([&] { return atmosphere_->CountAt(k) >= n; }, "the atmosphere samples of this step");
-  const auto& samples = *atmosphere_->At(k);
+  // The atmosphere of step k comes with the environment's acknowledgement.
+  const auto& samples = UpstreamAck().atmosphere();
   effort_ = {0, 0};
   for (auto& b : bodies_) {
     const msg::AtmosphereSample* a = nullptr;
@@ -190,6 +200,7 @@ bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     l.drag_area(loads.drag_area);
     l.mass_flow(0.0);
     loads_writer_->Write(l);
+    Ack().loads().push_back(l);
     PointMassDynamics::Effort e{0, 0};
     b.state = b.model->Step(b.state, ts, ToSeconds(dt), in, &e);
     if (!b.state.p_N.allFinite() || !b.state.v_N.allFinite()) {
@@ -199,7 +210,6 @@ bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     effort_.substeps += e.substeps;
     PublishState(k + 1, t + dt, b);
   }
-  atmosphere_->EraseBefore(k + 1);
   return false;
 }
 

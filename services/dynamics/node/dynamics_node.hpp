@@ -42,6 +42,12 @@ struct DynamicsConfig {
 DynamicsConfig ParseDynamicsConfig(const config::Node& root);
 // Inertial state from the scenario's entry-interface description.
 PointMassState InitialInertialState(const InitialState& s, double mass);
+// The BodyState sample of a body (kinematics in N and P, geodetic, path angles).
+msg::BodyState MakeBodyState(const PlanetParams& planet, const BodyConfig& body, const PointMassState& state,
+                             std::uint64_t step, SimTimeNs t, const std::string& run_id);
+// BodyState(0) of every body, in body id order: what the dynamics node starts
+// from, and what the orchestrator puts in Tick(0).
+std::vector<msg::BodyState> InitialBodyStates(const DynamicsConfig& config, const std::string& run_id);
 
 class DynamicsNode : public ServiceNode {
  public:
@@ -67,7 +73,6 @@ class DynamicsNode : public ServiceNode {
   DynamicsConfig config_;
   std::vector<Body> bodies_;
   PointMassDynamics::Effort effort_{0, 0};
-  std::unique_ptr<dds::StepInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>> atmosphere_;
   std::unique_ptr<dds::Writer<msg::BodyState, msg::BodyStatePubSubType>> state_writer_;
   std::unique_ptr<dds::Writer<msg::BodyLoads, msg::BodyLoadsPubSubType>> loads_writer_;
 };

@@ -62,18 +62,16 @@ EnvironmentConfig ParseEnvironmentConfig(const config::Node& root) {
 
 void EnvironmentNode::Configure(const config::Node& scenario, std::uint64_t /*seed*/) {
   config_ = ParseEnvironmentConfig(scenario);
-  states_ = MakeInbox<msg::BodyState, msg::BodyStatePubSubType>(topics::kBodyState, qos::kStepReader, 1);
   writer_ = MakeWriter<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>(topics::kAtmosphere, qos::kStepWriter,
                                                                                SubscriberCount(topics::kAtmosphere));
   log().info("atmosphere {}, wind {}", config_.atmosphere->Name(), config_.wind->Name());
 }
 
 bool EnvironmentNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
-  const std::size_t n = config_.body_count;
-  WaitFor([&] { return states_->CountAt(k) >= n; }, "the body states of this step");
+  if (Bodies().size() != config_.body_count) throw std::runtime_error("the tick carries the wrong number of bodies");
   const double ts = ToSeconds(t);
   const Mat3 R_NP = RotationNP(config_.planet.rotation_rate * ts);
-  for (const msg::BodyState& s : *states_->At(k)) {
+  for (const msg::BodyState& s : Bodies()) {
     const Vec3 p_N(s.p_NB_N()[0], s.p_NB_N()[1], s.p_NB_N()[2]);
     const Vec3 v_N(s.v_NB_N()[0], s.v_NB_N()[1], s.v_NB_N()[2]);
     const Vec3 p_P(s.p_PB_P()[0], s.p_PB_P()[1], s.p_PB_P()[2]);
@@ -110,8 +108,8 @@ bool EnvironmentNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     out.qbar(fc.qbar);
     out.model(std::string(config_.atmosphere->Name()));
     writer_->Write(out);
+    Ack().atmosphere().push_back(out);
   }
-  states_->EraseBefore(k + 1);
   return false;
 }
 

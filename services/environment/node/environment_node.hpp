@@ -1,5 +1,5 @@
 // The environment service node: evaluates the atmosphere (and wind) at every
-// body's state of step k and publishes AtmosphereSample(k) with the altitude
+// body's state of step k (carried by the tick) and publishes AtmosphereSample(k) with the altitude
 // gradients the dynamics needs across its sub-steps.
 #pragma once
 
@@ -39,7 +39,6 @@ class EnvironmentNode : public ServiceNode {
 
  private:
   EnvironmentConfig config_;
-  std::unique_ptr<dds::StepInbox<msg::BodyState, msg::BodyStatePubSubType>> states_;
   std::unique_ptr<dds::Writer<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>> writer_;
 };
 

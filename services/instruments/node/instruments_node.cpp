@@ -49,7 +49,6 @@ void InstrumentsNode::Configure(const config::Node& scenario, std::uint64_t seed
   for (const auto& s : config_.altimeters) {
     units_.push_back({s, Altimeter(s.config), Rng(DeriveSeed(seed, "instruments/altimeter/" + s.config.name))});
   }
-  terrain_ = MakeInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>(topics::kTerrainHeight, qos::kStepReader, 1);
   writer_ = MakeWriter<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>(
       topics::kAltimeter, qos::kStepWriter, SubscriberCount(topics::kAltimeter));
   log().info("{} altimeter(s)", units_.size());
@@ -68,11 +67,12 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     }
     if (!found) throw std::runtime_error("command for unknown instrument '" + c.target_name() + "'");
   }
-  const std::size_t n = config_.body_count;
-  WaitFor([&] { return terrain_->CountAt(k) >= n; }, "the terrain heights of this step");
+  // The terrain heights of step k come with the terrain's acknowledgement.
+  const auto& heights = UpstreamAck().terrain();
+  if (heights.size() != config_.body_count) throw std::runtime_error("the terrain acknowledged the wrong number of heights");
   for (auto& u : units_) {
     const msg::TerrainHeight* h = nullptr;
-    for (const auto& s : *terrain_->At(k)) {
+    for (const auto& s : heights) {
       if (s.body_id() == u.setup.body_id) h = &s;
     }
     if (h == nullptr) throw std::runtime_error("no terrain height for the body of " + u.setup.config.name);
@@ -93,8 +93,8 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     m.true_range(true_range);
     m.sigma(r.sigma);
     writer_->Write(m);
+    Ack().altimeters().push_back(m);
   }
-  terrain_->EraseBefore(k + 1);
   return false;
 }
 

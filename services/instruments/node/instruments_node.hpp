@@ -48,7 +48,6 @@ class InstrumentsNode : public ServiceNode {
   };
   InstrumentsConfig config_;
   std::vector<Unit> units_;
-  std::unique_ptr<dds::StepInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>> terrain_;
   std::unique_ptr<dds::Writer<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>> writer_;
 };
 

@@ -1,5 +1,6 @@
 #include "statemachine_node.hpp"
 
+#include <limits>
 #include <set>
 
 namespace edl::sm {
@@ -103,12 +104,6 @@ void StatemachineNode::Configure(const config::Node& scenario, std::uint64_t /*s
   config_ = ParseStatemachineConfig(scenario);
   engine_ = std::make_unique<Engine>(config_.machines, config_.telemetry_names);
   telemetry_.assign(config_.telemetry_names.size(), 0.0);
-  states_ = MakeInbox<msg::BodyState, msg::BodyStatePubSubType>(topics::kBodyState, qos::kStepReader, 1);
-  atmosphere_ = MakeInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>(topics::kAtmosphere, qos::kStepReader, 1);
-  terrain_ = MakeInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>(topics::kTerrainHeight, qos::kStepReader, 1);
-  loads_ = MakeInbox<msg::BodyLoads, msg::BodyLoadsPubSubType>(topics::kBodyLoads, qos::kStepReader, 1);
-  altimeter_ = MakeInbox<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>(topics::kAltimeter,
-                                                                                         qos::kStepReader, 1);
   status_writer_ = MakeWriter<msg::MachineStatus, msg::MachineStatusPubSubType>(topics::kMachineStatus, qos::kStepWriter,
                                                                                 SubscriberCount(topics::kMachineStatus));
   log().info("{} machine(s), {} telemetry names", config_.machines.size(), config_.telemetry_names.size());
@@ -117,19 +112,20 @@ void StatemachineNode::Configure(const config::Node& scenario, std::uint64_t /*s
 bool StatemachineNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
   const std::size_t nb = config_.bodies.size();
   const std::size_t na = config_.altimeters.size();
-  WaitFor(
-      [&] {
-        return states_->CountAt(k) >= nb && atmosphere_->CountAt(k) >= nb && terrain_->CountAt(k) >= nb &&
-               (k == 0 || (loads_->CountAt(k - 1) >= nb && altimeter_->CountAt(k - 1) >= na));
-      },
-      "the telemetry of this step");
+  const msg::Tick& tick = CurrentTick();
+  if (k > 0 && (tick.prev_atmosphere().size() != nb || tick.prev_terrain().size() != nb ||
+                tick.prev_loads().size() != nb || tick.prev_altimeters().size() != na)) {
+    throw std::runtime_error("the tick does not carry the outputs of the previous step");
+  }
+  // Step k-1 values are unknown at step 0: NaN, so a comparison on them is false.
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
   auto set_body = [&](std::size_t body_index, std::size_t var, double value) {
     telemetry_[kBodyVarCount * (body_index + 1) + var] = value;
     if (body_index == 0) telemetry_[var] = value;
   };
   for (std::size_t i = 0; i < nb; ++i) {
     const std::uint32_t id = config_.bodies[i].id;
-    for (const auto& s : *states_->At(k)) {
+    for (const auto& s : Bodies()) {
       if (s.body_id() != id) continue;
       set_body(i, 0, s.alt());
       set_body(i, 2, s.v_rel());
@@ -137,29 +133,29 @@ bool StatemachineNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
       set_body(i, 4, s.lat_deg());
       set_body(i, 5, s.lon_deg());
     }
-    for (const auto& h : *terrain_->At(k)) {
-      if (h.body_id() == id) set_body(i, 1, h.height_above_terrain());
+    for (std::size_t v : {1, 6, 7, 8, 9}) set_body(i, v, unknown);
+    for (const auto& h : tick.prev_terrain()) {
+      // Height above terrain of step k: the state of k over the terrain height of k-1.
+      if (h.body_id() == id) set_body(i, 1, telemetry_[kBodyVarCount * (i + 1)] - h.height());
     }
-    for (const auto& a : *atmosphere_->At(k)) {
+    for (const auto& a : tick.prev_atmosphere()) {
       if (a.body_id() != id) continue;
       set_body(i, 6, a.mach());
       set_body(i, 7, a.qbar());
       set_body(i, 8, a.density());
     }
-    if (k > 0) {
-      for (const auto& l : *loads_->At(k - 1)) {
-        if (l.body_id() == id) set_body(i, 9, l.accel_g());
-      }
+    for (const auto& l : tick.prev_loads()) {
+      if (l.body_id() == id) set_body(i, 9, l.accel_g());
     }
   }
   const std::size_t base = kBodyVarCount * (nb + 1);
-  if (k > 0) {
-    for (std::size_t j = 0; j < na; ++j) {
-      for (const auto& m : *altimeter_->At(k - 1)) {
-        if (m.instrument_name() != config_.altimeters[j]) continue;
-        telemetry_[base + 2 * j] = m.valid() ? m.range() : 0.0;
-        telemetry_[base + 2 * j + 1] = m.valid() ? 1.0 : 0.0;
-      }
+  for (std::size_t j = 0; j < na; ++j) {
+    telemetry_[base + 2 * j] = unknown;
+    telemetry_[base + 2 * j + 1] = 0.0;
+    for (const auto& m : tick.prev_altimeters()) {
+      if (m.instrument_name() != config_.altimeters[j]) continue;
+      telemetry_[base + 2 * j] = m.valid() ? m.range() : unknown;
+      telemetry_[base + 2 * j + 1] = m.valid() ? 1.0 : 0.0;
     }
   }
   const StepResult r = engine_->Step(k, ToSeconds(t), telemetry_);
@@ -183,8 +179,16 @@ bool StatemachineNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
       PublishEvent(k, t, e.machine + ":log", e.text);
     }
   }
+  // Machine status on change only (and at step 0): a visualiser keeps the
+  // last one (transient-free, keyed by machine).
   std::uint32_t mid = 0;
+  if (last_states_.size() != r.machines.size()) last_states_.assign(r.machines.size(), "");
   for (const auto& m : r.machines) {
+    if (last_states_[mid] == m.state) {
+      ++mid;
+      continue;
+    }
+    last_states_[mid] = m.state;
     msg::MachineStatus st;
     st.run_id(run_id());
     st.step(k);
@@ -195,12 +199,8 @@ bool StatemachineNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     st.time_in_state(m.time_in_state);
     st.terminal(m.stopped);
     status_writer_->Write(st);
+    Ack().machines().push_back(st);
   }
-  states_->EraseBefore(k + 1);
-  atmosphere_->EraseBefore(k + 1);
-  terrain_->EraseBefore(k + 1);
-  loads_->EraseBefore(k);
-  altimeter_->EraseBefore(k);
   if (r.end_run_requested) log().info("end of run requested: {}", r.end_run_reason);
   return r.end_run_requested;
 }

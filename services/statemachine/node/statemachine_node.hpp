@@ -3,10 +3,13 @@
 // commands (effective next step) and timeline events.
 //
 // Telemetry a guard can name (for the first body without prefix, for every
-// body also as BODY.NAME): alt_m, agl_m, v_rel_mps, fpa_deg, lat_deg, lon_deg,
-// mach, qbar_pa, density_kgpm3 (all of step k), accel_g (of step k-1, as an
-// IMU reaches flight software one cycle late; 0 at step 0); for every
-// altimeter INSTR.range_m and INSTR.valid (of step k-1).
+// body also as BODY.NAME): alt_m, v_rel_mps, fpa_deg, lat_deg, lon_deg of
+// step k (the states come with the tick); agl_m (state of k over the terrain
+// height of k-1), mach, qbar_pa, density_kgpm3, accel_g of step k-1; for
+// every altimeter INSTR.range_m and INSTR.valid of step k-1. Flight software
+// sees its sensors a cycle late; here that keeps the state machine off the
+// critical path: it needs nothing but the tick, which relays the outputs of
+// step k-1. Values of step k-1 are NaN at step 0 (a comparison on NaN is false).
 #pragma once
 
 #include <memory>
@@ -52,11 +55,7 @@ class StatemachineNode : public ServiceNode {
   StatemachineConfig config_;
   std::unique_ptr<Engine> engine_;
   std::vector<double> telemetry_;
-  std::unique_ptr<dds::StepInbox<msg::BodyState, msg::BodyStatePubSubType>> states_;
-  std::unique_ptr<dds::StepInbox<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>> atmosphere_;
-  std::unique_ptr<dds::StepInbox<msg::TerrainHeight, msg::TerrainHeightPubSubType>> terrain_;
-  std::unique_ptr<dds::StepInbox<msg::BodyLoads, msg::BodyLoadsPubSubType>> loads_;
-  std::unique_ptr<dds::StepInbox<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>> altimeter_;
+  std::vector<std::string> last_states_;  // last published state per machine
   std::unique_ptr<dds::Writer<msg::MachineStatus, msg::MachineStatusPubSubType>> status_writer_;
 };
 

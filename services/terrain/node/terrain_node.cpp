@@ -50,16 +50,14 @@ TerrainServiceConfig ParseTerrainConfig(const config::Node& root) {
 
 void TerrainNode::Configure(const config::Node& scenario, std::uint64_t /*seed*/) {
   config_ = ParseTerrainConfig(scenario);
-  states_ = MakeInbox<msg::BodyState, msg::BodyStatePubSubType>(topics::kBodyState, qos::kStepReader, 1);
   writer_ = MakeWriter<msg::TerrainHeight, msg::TerrainHeightPubSubType>(topics::kTerrainHeight, qos::kStepWriter,
                                                                          SubscriberCount(topics::kTerrainHeight));
   log().info("terrain: {}", config_.stack->Describe());
 }
 
 bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
-  const std::size_t n = config_.body_count;
-  WaitFor([&] { return states_->CountAt(k) >= n; }, "the body states of this step");
-  for (const msg::BodyState& s : *states_->At(k)) {
+  if (Bodies().size() != config_.body_count) throw std::runtime_error("the tick carries the wrong number of bodies");
+  for (const msg::BodyState& s : Bodies()) {
     const TerrainQuery q{s.lat_deg() * kDegToRad, s.lon_deg() * kDegToRad};
     const StackAnswer a = config_.stack->QueryWithSource(q);
     msg::TerrainHeight out;
@@ -75,8 +73,8 @@ bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     for (int i = 0; i < 3; ++i) out.normal_P()[i] = a.answer.valid ? a.answer.normal_P[i] : 0.0;
     out.source(a.source_index >= 0 ? config_.stack->source(static_cast<std::size_t>(a.source_index)).Describe() : "none");
     writer_->Write(out);
+    Ack().terrain().push_back(out);
   }
-  states_->EraseBefore(k + 1);
   return false;
 }
 

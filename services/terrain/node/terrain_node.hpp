@@ -34,7 +34,6 @@ class TerrainNode : public ServiceNode {
 
  private:
   TerrainServiceConfig config_;
-  std::unique_ptr<dds::StepInbox<msg::BodyState, msg::BodyStatePubSubType>> states_;
   std::unique_ptr<dds::Writer<msg::TerrainHeight, msg::TerrainHeightPubSubType>> writer_;
 };
 
