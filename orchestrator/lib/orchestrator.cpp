@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <pthread.h>
+#include <sched.h>
 #include <thread>
 #include <unistd.h>
 
@@ -66,6 +68,39 @@ class CsvFile {
 
  private:
   std::FILE* f_;
+};
+
+// One SCHED_IDLE thread per CPU that spins while the run is paced. The
+// scheduler runs a SCHED_IDLE thread only when nothing else wants the CPU and
+// preempts it at once when anything wakes, so it costs the simulation nothing;
+// what it buys is that a CPU never halts between steps. Measured here: a
+// virtual CPU waking from halt delayed a 50 Hz step by up to 29 ms (a few
+// overruns a minute); with the spinners, none (docs/performance.md).
+class IdleSpinners {
+ public:
+  explicit IdleSpinners(bool enabled) {
+    if (!enabled) return;
+    const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned i = 0; i < n; ++i) {
+      threads_.emplace_back([this] {
+        sched_param sp{};
+        sp.sched_priority = 0;
+        if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &sp) != 0) return;  // not permitted: no spinning
+        while (!stop_.load(std::memory_order_relaxed)) {
+        }
+      });
+    }
+  }
+  ~IdleSpinners() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+  IdleSpinners(const IdleSpinners&) = delete;
+  IdleSpinners& operator=(const IdleSpinners&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
 };
 
 struct TimelineEvent {
@@ -129,6 +164,9 @@ struct Orchestrator::Impl {
   SimTimeNs t_end{0};
   std::uint64_t overruns{0};
   double max_lateness_s{0};
+  double slowest_step_s{0};       // longest wall time from a tick to its last acknowledgement
+  std::uint64_t slowest_step{0};
+  std::vector<std::pair<std::uint64_t, double>> late_steps;  // first 100 overruns: step, lateness [s]
   double peak_g{0}, peak_g_t{0}, peak_q{0}, peak_q_t{0};
   std::uint64_t total_rhs{0};
   std::string end_reason;
@@ -389,6 +427,8 @@ struct Orchestrator::Impl {
     const SimTimeNs dt = params.time.dt;
     std::uint32_t pending_commands = 0;
     StepData prev;  // outputs of step k-1, relayed in Tick(k)
+    IdleSpinners spinners(params.rate > 0 ? params.idle_spin != RunParams::IdleSpin::kOff
+                                          : params.idle_spin == RunParams::IdleSpin::kOn);
     const auto wall0 = Clock::now();
     loop_start = wall0;
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
@@ -410,6 +450,7 @@ struct Orchestrator::Impl {
       tick.prev_atmosphere(prev.atmosphere);
       tick.prev_terrain(prev.terrain);
       tick.prev_altimeters(prev.altimeters);
+      const auto tick_sent = Clock::now();
       tick_w->Write(tick);
       const auto all_acked = [&] {
         for (const auto& a : acks) if (a->CountAt(k) == 0) return false;
@@ -423,6 +464,11 @@ struct Orchestrator::Impl {
         }
         error += " (no acknowledgement of step " + std::to_string(k) + " on: " + missing + ")";
         return;
+      }
+      const double step_wall = std::chrono::duration<double>(Clock::now() - tick_sent).count();
+      if (step_wall > slowest_step_s) {
+        slowest_step_s = step_wall;
+        slowest_step = k;
       }
       // Service order, so the timeline does not depend on arrival order.
       std::vector<msg::StepAck> step_acks;
@@ -472,7 +518,9 @@ struct Orchestrator::Impl {
         const auto now = Clock::now();
         if (now > deadline) {
           ++overruns;
-          max_lateness_s = std::max(max_lateness_s, std::chrono::duration<double>(now - deadline).count());
+          const double late = std::chrono::duration<double>(now - deadline).count();
+          max_lateness_s = std::max(max_lateness_s, late);
+          if (late_steps.size() < 100) late_steps.push_back({k, late});
           if (params.abort_on_overrun) {
             Fail("step " + std::to_string(k) + " overran its real-time deadline (overrun_policy: abort)");
             return;
@@ -526,6 +574,10 @@ struct Orchestrator::Impl {
     j["rate"] = params.rate;
     j["overruns"] = overruns;
     j["max_lateness_s"] = max_lateness_s;
+    nlohmann::json late = nlohmann::json::array();
+    for (const auto& [step, s] : late_steps) late.push_back({{"step", step}, {"late_s", s}});
+    j["late_steps"] = late;  // the first 100 overruns
+    j["slowest_step"] = {{"step", slowest_step}, {"wall_s", slowest_step_s}};
     j["rhs_evals"] = total_rhs;
     const double loop_s = loop_start == Clock::time_point{} ? 0.0 : std::chrono::duration<double>(loop_end - loop_start).count();
     j["loop_wall_s"] = loop_s;

@@ -18,6 +18,8 @@ RunParams ParseRunParams(const config::Node& root) {
     p.rate = run->Number("rate", 0.0, config::kNonNegative);
     p.abort_on_overrun = run->OneOf("overrun_policy", {"count", "abort"}, "count") == "abort";
     p.step_timeout_s = run->Number("step_timeout_s", p.step_timeout_s, config::kPositive);
+    const std::string spin = run->OneOf("idle_spin", {"auto", "on", "off"}, "auto");
+    p.idle_spin = spin == "on" ? RunParams::IdleSpin::kOn : spin == "off" ? RunParams::IdleSpin::kOff : RunParams::IdleSpin::kAuto;
     p.startup_timeout_s = run->Number("startup_timeout_s", p.startup_timeout_s, config::kPositive);
     run->Finish();
   }

@@ -19,6 +19,9 @@ struct RunParams {
   TimeParams time;
   double rate{0.0};               // 0 = as fast as possible; R = R x real time
   bool abort_on_overrun{false};
+  // Paced runs: keep every CPU busy with SCHED_IDLE spinners so that a wake-up
+  // never waits for a CPU to leave its idle state (docs/performance.md).
+  enum class IdleSpin { kAuto, kOn, kOff } idle_spin{IdleSpin::kAuto};
   double step_timeout_s{10.0};    // a step not acknowledged in this wall time fails the run
   double startup_timeout_s{30.0};
   EndCondition end{EndCondition::kTouchdown};
