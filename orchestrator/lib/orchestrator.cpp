@@ -137,6 +137,16 @@ struct Orchestrator::Impl {
     std::vector<msg::AltimeterMeasurement> altimeters;
   };
   std::vector<msg::BodyState> states;  // BodyState of the step being run, body id order
+  // The last completed step: relayed in the next tick, and recorded once that
+  // tick is out (so the recording is off the critical path) or at the end.
+  std::vector<msg::BodyState> unrecorded_states;
+  StepData unrecorded;
+  bool has_unrecorded{false};
+  void RecordPending() {
+    if (!has_unrecorded) return;
+    has_unrecorded = false;
+    RecordStep(unrecorded_states, unrecorded);
+  }
 
   struct ServiceRecord {
     std::string name;
@@ -350,14 +360,15 @@ struct Orchestrator::Impl {
     }
   }
 
-  void RecordStep(const StepData& d) {
+  // Records the step whose states are `at` and whose outputs are `d`.
+  void RecordStep(const std::vector<msg::BodyState>& at, const StepData& d) {
     for (std::size_t i = 0; i < params.bodies.size(); ++i) {
       const std::uint32_t id = params.bodies[i].id;
       const msg::BodyState* s = nullptr;
       const msg::AtmosphereSample* a = nullptr;
       const msg::BodyLoads* l = nullptr;
       const msg::TerrainHeight* h = nullptr;
-      for (const auto& x : states) if (x.body_id() == id) s = &x;
+      for (const auto& x : at) if (x.body_id() == id) s = &x;
       for (const auto& x : d.atmosphere) if (x.body_id() == id) a = &x;
       for (const auto& x : d.loads) if (x.body_id() == id) l = &x;
       for (const auto& x : d.terrain) if (x.body_id() == id) h = &x;
@@ -426,7 +437,6 @@ struct Orchestrator::Impl {
     const std::size_t nb = params.bodies.size();
     const SimTimeNs dt = params.time.dt;
     std::uint32_t pending_commands = 0;
-    StepData prev;  // outputs of step k-1, relayed in Tick(k)
     IdleSpinners spinners(params.rate > 0 ? params.idle_spin != RunParams::IdleSpin::kOff
                                           : params.idle_spin == RunParams::IdleSpin::kOn);
     const auto wall0 = Clock::now();
@@ -446,12 +456,13 @@ struct Orchestrator::Impl {
       tick.dt_ns(dt);
       tick.commands(pending_commands);
       tick.bodies(states);
-      tick.prev_loads(prev.loads);
-      tick.prev_atmosphere(prev.atmosphere);
-      tick.prev_terrain(prev.terrain);
-      tick.prev_altimeters(prev.altimeters);
+      tick.prev_loads(unrecorded.loads);  // outputs of step k-1
+      tick.prev_atmosphere(unrecorded.atmosphere);
+      tick.prev_terrain(unrecorded.terrain);
+      tick.prev_altimeters(unrecorded.altimeters);
       const auto tick_sent = Clock::now();
       tick_w->Write(tick);
+      RecordPending();  // step k-1, while the services compute step k
       const auto all_acked = [&] {
         for (const auto& a : acks) if (a->CountAt(k) == 0) return false;
         return true;
@@ -510,7 +521,6 @@ struct Orchestrator::Impl {
              " body states, expected " + std::to_string(nb));
         return;
       }
-      RecordStep(d);
       steps_done = k + 1;
       t_end = t + dt;
       if (params.rate > 0) {
@@ -544,14 +554,19 @@ struct Orchestrator::Impl {
       }
       if (!end_reason.empty()) {
         AddEvent(k, t, "orchestrator", "run_end", end_reason);
+        RecordStep(states, d);
         return;
       }
       if (params.time.max_time > 0 && t + dt >= params.time.max_time) {
         Fail("max_time_s reached at t = " + std::to_string(ToSeconds(t + dt)) + " s before the end condition");
+        RecordStep(states, d);
         return;
       }
+      // Step k is relayed in Tick(k+1) and recorded once that is out.
+      unrecorded_states = std::move(states);
       states = std::move(d.next_states);
-      prev = std::move(d);
+      unrecorded = std::move(d);
+      has_unrecorded = true;
       std::sort(states.begin(), states.end(),
                 [](const msg::BodyState& a, const msg::BodyState& b) { return a.body_id() < b.body_id(); });
     }
@@ -658,6 +673,7 @@ int Orchestrator::Run() {
         return true;
       }, Clock::now() + std::chrono::milliseconds(200));
     }
+    m.RecordPending();
     m.FlushAll();
     m.WriteSummary(std::chrono::duration<double>(Clock::now() - wall0).count());
   } catch (const std::exception& e) {
