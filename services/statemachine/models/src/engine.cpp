@@ -6,10 +6,13 @@
 #include <utility>
 
 #include "edl/sm/expression.hpp"
+#include "quote.hpp"
 
 namespace edl::sm {
 
 namespace {
+
+using detail::Quote;
 
 bool IsIdentifier(std::string_view s) {
   if (s.empty()) return false;
@@ -34,15 +37,6 @@ bool IsDottedName(std::string_view s) {
   }
 }
 
-// (append, not operator+: GCC 12 -O3 raises a false -Wrestrict on "x" + string)
-std::string Q(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
-}
 
 std::string DotEscape(std::string_view s) {
   std::string out;
@@ -63,21 +57,21 @@ std::string DotEscape(std::string_view s) {
 // ---------------------------------------------------------------- options
 
 EngineOptions& EngineOptions::RegisterGuard(std::string name, GuardFn fn) {
-  if (!IsIdentifier(name)) throw EngineError("guard function name " + Q(name) + " is not an identifier");
-  if (!fn) throw EngineError("guard function " + Q(name) + " is empty");
+  if (!IsIdentifier(name)) throw EngineError("guard function name " + Quote(name) + " is not an identifier");
+  if (!fn) throw EngineError("guard function " + Quote(name) + " is empty");
   const std::string copy = name;
   if (!guards.emplace(std::move(name), std::move(fn)).second) {
-    throw EngineError("guard function " + Q(copy) + " is registered twice");
+    throw EngineError("guard function " + Quote(copy) + " is registered twice");
   }
   return *this;
 }
 
 EngineOptions& EngineOptions::RegisterAction(std::string name, ActionFn fn) {
-  if (!IsIdentifier(name)) throw EngineError("action function name " + Q(name) + " is not an identifier");
-  if (!fn) throw EngineError("action function " + Q(name) + " is empty");
+  if (!IsIdentifier(name)) throw EngineError("action function name " + Quote(name) + " is not an identifier");
+  if (!fn) throw EngineError("action function " + Quote(name) + " is empty");
   const std::string copy = name;
   if (!actions.emplace(std::move(name), std::move(fn)).second) {
-    throw EngineError("action function " + Q(copy) + " is registered twice");
+    throw EngineError("action function " + Quote(copy) + " is registered twice");
   }
   return *this;
 }
@@ -118,7 +112,7 @@ void ActionContext::RequestEndRun(std::string reason) {
   StepResult& r = *sink_->result;
   if (!r.end_run_requested) {
     r.end_run_requested = true;
-    r.end_run_reason = "machine " + Q(machine) + ", state " + Q(state) + ": " + reason;
+    r.end_run_reason = "machine " + Quote(machine) + ", state " + Quote(state) + ": " + reason;
   }
 }
 
@@ -202,7 +196,7 @@ template <typename Fn>
 void ForEachAction(const std::vector<MachineConfig>& cfg, Fn&& fn) {
   for (const MachineConfig& m : cfg) {
     for (const State& s : m.states) {
-      const std::string base = "machine " + Q(m.name) + ", state " + Q(s.name) + ", ";
+      const std::string base = "machine " + Quote(m.name) + ", state " + Quote(s.name) + ", ";
       const auto list = [&](const std::vector<Action>& l, const std::string& prefix) {
         for (std::size_t i = 0; i < l.size(); ++i) {
           fn(l[i], prefix + "action " + std::to_string(i + 1));
@@ -213,7 +207,7 @@ void ForEachAction(const std::vector<MachineConfig>& cfg, Fn&& fn) {
       list(s.on_exit, base + "on_exit ");
       for (std::size_t k = 0; k < s.transitions.size(); ++k) {
         list(s.transitions[k].actions, base + "transition " + std::to_string(k + 1) + " (to " +
-                                           Q(s.transitions[k].to) + "), ");
+                                           Quote(s.transitions[k].to) + "), ");
       }
     }
   }
@@ -227,28 +221,28 @@ void Engine::Impl::Build() {
   // Names of machines and states.
   std::set<std::string, std::less<>> machine_names;
   for (const MachineConfig& m : cfg) {
-    if (!IsIdentifier(m.name)) throw EngineError("machine name " + Q(m.name) + " is not an identifier");
-    if (!machine_names.insert(m.name).second) throw EngineError("machine " + Q(m.name) + " is defined twice");
-    if (m.states.empty()) throw EngineError("machine " + Q(m.name) + ": no states");
+    if (!IsIdentifier(m.name)) throw EngineError("machine name " + Quote(m.name) + " is not an identifier");
+    if (!machine_names.insert(m.name).second) throw EngineError("machine " + Quote(m.name) + " is defined twice");
+    if (m.states.empty()) throw EngineError("machine " + Quote(m.name) + ": no states");
     std::set<std::string, std::less<>> state_names;
     for (const State& s : m.states) {
       if (!IsIdentifier(s.name)) {
-        throw EngineError("machine " + Q(m.name) + ": state name " + Q(s.name) + " is not an identifier");
+        throw EngineError("machine " + Quote(m.name) + ": state name " + Quote(s.name) + " is not an identifier");
       }
       if (!state_names.insert(s.name).second) {
-        throw EngineError("machine " + Q(m.name) + ": state " + Q(s.name) + " is defined twice");
+        throw EngineError("machine " + Quote(m.name) + ": state " + Quote(s.name) + " is defined twice");
       }
     }
-    if (m.initial.empty()) throw EngineError("machine " + Q(m.name) + ": no initial state");
+    if (m.initial.empty()) throw EngineError("machine " + Quote(m.name) + ": no initial state");
     if (!state_names.contains(m.initial)) {
-      throw EngineError("machine " + Q(m.name) + ": initial state " + Q(m.initial) + " is not defined");
+      throw EngineError("machine " + Quote(m.name) + ": initial state " + Quote(m.initial) + " is not defined");
     }
   }
 
   // Telemetry.
   for (std::size_t i = 0; i < telemetry_names.size(); ++i) {
     const std::string& n = telemetry_names[i];
-    const std::string where = "telemetry name " + std::to_string(i + 1) + " " + Q(n);
+    const std::string where = "telemetry name " + std::to_string(i + 1) + " " + Quote(n);
     if (!IsDottedName(n)) throw EngineError(where + " is not a valid name");
     if (n == "t" || n == "time_in_state" || n.starts_with("flag.") || n.starts_with("timer.") ||
         n.starts_with("state.") || n.starts_with("fn.")) {
@@ -265,11 +259,11 @@ void Engine::Impl::Build() {
     switch (a.kind) {
       case Action::kSetFlag:
       case Action::kClearFlag:
-        if (!IsIdentifier(a.target)) throw EngineError(where + ": flag name " + Q(a.target) + " is not an identifier");
+        if (!IsIdentifier(a.target)) throw EngineError(where + ": flag name " + Quote(a.target) + " is not an identifier");
         flags.insert(a.target);
         break;
       case Action::kStartTimer:
-        if (!IsIdentifier(a.target)) throw EngineError(where + ": timer name " + Q(a.target) + " is not an identifier");
+        if (!IsIdentifier(a.target)) throw EngineError(where + ": timer name " + Quote(a.target) + " is not an identifier");
         timer_names.insert(a.target);
         break;
       case Action::kCommand:
@@ -277,7 +271,7 @@ void Engine::Impl::Build() {
         break;
       case Action::kCall:
         if (!options.actions.contains(a.command)) {
-          throw EngineError(where + ": action function " + Q(a.command) + " is not registered");
+          throw EngineError(where + ": action function " + Quote(a.command) + " is not registered");
         }
         break;
       case Action::kLogEvent:
@@ -329,7 +323,7 @@ void Engine::Impl::Build() {
     for (std::size_t si = 0; si < m.states.size(); ++si) {
       const State& s = m.states[si];
       CState& cs = cm.states[si];
-      const std::string where = "machine " + Q(m.name) + ", state " + Q(s.name);
+      const std::string where = "machine " + Quote(m.name) + ", state " + Quote(s.name);
       if (s.terminal && !s.transitions.empty()) {
         throw EngineError(where + ": a terminal state cannot have transitions");
       }
@@ -338,10 +332,10 @@ void Engine::Impl::Build() {
       cs.exit = CompileList(s.on_exit, where);
       for (std::size_t k = 0; k < s.transitions.size(); ++k) {
         const Transition& tr = s.transitions[k];
-        const std::string twhere = where + ", transition " + std::to_string(k + 1) + " (to " + Q(tr.to) + ")";
+        const std::string twhere = where + ", transition " + std::to_string(k + 1) + " (to " + Quote(tr.to) + ")";
         CTransition ct;
         const auto it = index.find(tr.to);
-        if (it == index.end()) throw EngineError(twhere + ": target state is not defined in machine " + Q(m.name));
+        if (it == index.end()) throw EngineError(twhere + ": target state is not defined in machine " + Quote(m.name));
         ct.to = it->second;
         if (!tr.guard.empty()) {
           try {
@@ -577,7 +571,7 @@ std::string Engine::ToDot(const std::vector<std::string>& active_states_per_mach
     }
     out += "  }\n";
     if (!found) {
-      throw EngineError("ToDot: machine " + Q(m.name) + " has no state " + Q(active));
+      throw EngineError("ToDot: machine " + Quote(m.name) + " has no state " + Quote(active));
     }
   }
   out += "}\n";

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "edl/check.hpp"
+#include "quote.hpp"
 
 namespace edl::sm {
 
@@ -34,15 +35,7 @@ bool IsIdentStart(char c) {
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
 bool IsIdentChar(char c) { return IsIdentStart(c) || IsDigit(c); }
 
-// (append, not operator+: GCC 12 -O3 raises a false -Wrestrict on "x" + string)
-std::string Quote(std::string_view s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out.push_back('\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
-}
+using detail::Quote;
 
 std::vector<Token> Lex(std::string_view text) {
   std::vector<Token> out;
