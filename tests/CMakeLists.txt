@@ -1,7 +1,12 @@
 # Loopback integration, end-to-end and fault tests. They run the built
 # executables; RUN_SERIAL keeps them from competing for the two cores.
 set(EDL_TEST_ENV "EDL_BIN=${CMAKE_BINARY_DIR}/bin;EDL_SOURCE=${CMAKE_SOURCE_DIR}")
-foreach(t e2e_pathfinder isolation bad_scenario)
+# An external subscriber, as a visualiser would be.
+add_executable(edl_test_visualiser_probe visualiser_probe.cpp)
+edl_target_defaults(edl_test_visualiser_probe)
+target_link_libraries(edl_test_visualiser_probe PRIVATE edl_common)
+
+foreach(t e2e_pathfinder isolation bad_scenario visualiser)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 endforeach()

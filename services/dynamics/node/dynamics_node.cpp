@@ -130,6 +130,13 @@ msg::BodyState MakeBodyState(const PlanetParams& planet, const BodyConfig& body,
   s.v_rel(kin.v_rel);
   s.fpa_deg(kin.fpa * kRadToDeg);
   s.azimuth_deg(kin.azimuth * kRadToDeg);
+  // Flight condition unknown until the atmosphere at this state is evaluated.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.v_air(nan);
+  s.mach(nan);
+  s.qbar(nan);
+  s.a_sensed_N() = {nan, nan, nan};
+  s.accel_g(nan);
   return s;
 }
 
@@ -141,11 +148,6 @@ std::vector<msg::BodyState> InitialBodyStates(const DynamicsConfig& config, cons
   return out;
 }
 
-void DynamicsNode::PublishState(std::uint64_t step, SimTimeNs t, const Body& b) {
-  const msg::BodyState s = MakeBodyState(config_.planet, b.config, b.state, step, t, run_id());
-  state_writer_->Write(s);
-  Ack().states().push_back(s);
-}
 
 bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
   const double ts = ToSeconds(t);
@@ -201,6 +203,15 @@ bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     l.mass_flow(0.0);
     loads_writer_->Write(l);
     Ack().loads().push_back(l);
+    // The complete BodyState(k): kinematics with the flight condition at t_k.
+    msg::BodyState full = MakeBodyState(config_.planet, b.config, b.state, k, t, run_id());
+    const Vec3 v_air(a->v_air_N()[0], a->v_air_N()[1], a->v_air_N()[2]);
+    full.v_air(v_air.norm());
+    full.mach(a->mach());
+    full.qbar(a->qbar());
+    for (int i = 0; i < 3; ++i) full.a_sensed_N()[i] = loads.a_sensed_N[i];
+    full.accel_g(l.accel_g());
+    state_writer_->Write(full);
     PointMassDynamics::Effort e{0, 0};
     b.state = b.model->Step(b.state, ts, ToSeconds(dt), in, &e);
     if (!b.state.p_N.allFinite() || !b.state.v_N.allFinite()) {
@@ -208,7 +219,8 @@ bool DynamicsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     }
     effort_.rhs_evals += e.rhs_evals;
     effort_.substeps += e.substeps;
-    PublishState(k + 1, t + dt, b);
+    // The kinematics of step k+1, for Tick(k+1).
+    Ack().states().push_back(MakeBodyState(config_.planet, b.config, b.state, k + 1, t + dt, run_id()));
   }
   return false;
 }

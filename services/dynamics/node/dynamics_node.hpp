@@ -1,6 +1,7 @@
 // The dynamics service node: hosts one point-mass model per body, maps the
 // atmosphere samples of step k to the model's local atmosphere, obeys deploy
-// commands, and publishes BodyLoads(k) and BodyState(k+1).
+// commands, publishes BodyLoads(k) and the complete BodyState(k), and hands
+// the kinematics of step k+1 to the orchestrator in its acknowledgement.
 #pragma once
 
 #include <memory>
@@ -42,7 +43,9 @@ struct DynamicsConfig {
 DynamicsConfig ParseDynamicsConfig(const config::Node& root);
 // Inertial state from the scenario's entry-interface description.
 PointMassState InitialInertialState(const InitialState& s, double mass);
-// The BodyState sample of a body (kinematics in N and P, geodetic, path angles).
+// The BodyState sample of a body: kinematics in N and P, geodetic, path
+// angles; the flight-condition fields are NaN (filled in by the caller when
+// the atmosphere at this state is known).
 msg::BodyState MakeBodyState(const PlanetParams& planet, const BodyConfig& body, const PointMassState& state,
                              std::uint64_t step, SimTimeNs t, const std::string& run_id);
 // BodyState(0) of every body, in body id order: what the dynamics node starts
@@ -68,7 +71,6 @@ class DynamicsNode : public ServiceNode {
     PointMassState state;
     std::vector<double> deploy_time;  // [s] per parachute, NaN = stowed
   };
-  void PublishState(std::uint64_t step, SimTimeNs t, const Body& b);
 
   DynamicsConfig config_;
   std::vector<Body> bodies_;
