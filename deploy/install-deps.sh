@@ -7,8 +7,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
-  # DDS: Fast DDS 2.9, Fast CDR, the IDL code generator (needs cpp for includes)
-  libfastrtps-dev libfastcdr-dev fastddsgen cpp
+  # DDS: Fast DDS 2.9, Fast CDR, the IDL code generator (a Java program; needs cpp for includes)
+  libfastrtps-dev libfastcdr-dev fastddsgen cpp default-jre-headless
   # numerics and configuration
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev
   # logging, JSON for summaries
