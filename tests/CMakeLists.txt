@@ -19,8 +19,12 @@ endforeach()
 add_test(NAME nonfinite_state COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh)
 add_test(NAME nonfinite_state_single COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh single)
 set_tests_properties(nonfinite_state nonfinite_state_single PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
-# The instrument terrain server end to end (nominal, and an unannounced pointing jump).
-foreach(t terrain_server terrain_pointing_jump)
+# The instrument terrain server end to end (nominal, an unannounced pointing
+# jump, a boresight in body axes), and the patches sent over DDS instead of
+# shared memory (the same telemetry as over shared memory).
+foreach(t terrain_server terrain_pointing_jump terrain_boresight_body)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 endforeach()
+add_test(NAME terrain_server_dds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_server.sh dds)
+set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 900)

@@ -5,11 +5,18 @@
 # parachute deploy are served at the requested resolution (the figure is
 # printed); the altimeter's ray against the staged patches agrees with the
 # terrain service's own height of the analytic surface below.
+# With the argument `dds` the patches travel as TerrainPatch samples over DDS
+# (terrain.server.transport: dds, the transport across hosts) instead of
+# shared memory; then the same checks hold, and the whole telemetry and the
+# report's query counts equal those of the shared-memory run byte for byte.
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
-"$BIN/edl" run scenarios/pathfinder_terrain.yaml --out "$WORK/a" > "$WORK/a.txt" 2>&1 || { cat "$WORK/a.txt"; fail "edl run exited non-zero"; }
+TRANSPORT="${1:-shm}"
+"$BIN/edl" run scenarios/pathfinder_terrain.yaml --out "$WORK/a" --set terrain.server.transport="$TRANSPORT" \
+  > "$WORK/a.txt" 2>&1 || { cat "$WORK/a.txt"; fail "edl run exited non-zero"; }
 S="$WORK/a/summary.json"
 R="$WORK/a/terrain_report.json"
+[[ $(json "$R" "j['transport']") == "$TRANSPORT" ]] || fail "report says transport $(json "$R" "j['transport']"), not $TRANSPORT"
 [[ $(json "$S" "j['status']") == ok ]] || fail "status not ok"
 [[ $(json "$S" "j['end_reason']") == touchdown ]] || fail "did not end at touchdown"
 [[ -s "$R" ]] || fail "no terrain_report.json"
@@ -66,4 +73,22 @@ for a, v in zip(alt, veh):
 print(f"{n} valid readings ({n_fine} from the finest level), worst |true range - agl| = {worst:.4f} m, {worst_rel:.3f} of the allowance")
 sys.exit(0 if n > 1000 and n_fine > 100 and worst_rel < 1.0 else 1)
 PY
-pass "terrain server: no query unanswered, $f after deploy at the requested resolution, worst lateness $(json "$R" "j['server']['worst_lateness_s']") s, $(json "$R" "j['buffer_switches']") buffer switches"
+if [[ $TRANSPORT == dds ]]; then
+  grep -q "over DDS" "$WORK/a/logs/instruments.log" || fail "the instruments did not receive patches over DDS"
+  "$BIN/edl" run scenarios/pathfinder_terrain.yaml --out "$WORK/shm" > "$WORK/shm.txt" 2>&1 || { cat "$WORK/shm.txt"; fail "shm run exited non-zero"; }
+  for f in "$WORK/shm/telemetry/"*.csv; do
+    cmp "$f" "$WORK/a/telemetry/$(basename "$f")" || fail "telemetry $(basename "$f") differs between the shm and dds transports"
+  done
+  python3 - "$WORK/shm/terrain_report.json" "$R" <<'PY' || fail "the terrain reports of the two transports differ"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+for k in ('buffer_switches',):
+    assert a[k] == b[k], (k, a[k], b[k])
+for k in ('tiles_generated', 'backups_generated', 'pixels_generated', 'late_patches', 'worst_lateness_s', 'dropped'):
+    assert a['server'][k] == b['server'][k], (k, a['server'][k], b['server'][k])
+assert a['instruments'] == b['instruments']
+print(f"shm and dds: {b['buffer_switches']} buffer switches, {b['server']['tiles_generated']} tiles, same answers; "
+      f"transport {a['server']['mean_transport_ns_per_px']:.2f} ns/px (shm) vs {b['server']['mean_transport_ns_per_px']:.2f} ns/px (dds publication)")
+PY
+fi
+pass "terrain server ($TRANSPORT): no query unanswered, $f after deploy at the requested resolution, worst lateness $(json "$R" "j['server']['worst_lateness_s']") s, $(json "$R" "j['buffer_switches']") buffer switches"

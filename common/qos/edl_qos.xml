@@ -21,6 +21,14 @@
     host must not do; and on these machines loopback UDP measured faster than
     shared memory for our small samples (docs/performance.md). A multi-host
     profile names the lab interface instead.
+  * Terrain patches (transport dds): large samples (66-264 KB, fragmented
+    into UDP datagrams), RELIABLE, VOLATILE, KEEP_LAST 256 (the terrain node
+    refuses a step with more uploads than that: in lockstep a step's patches
+    are all received before the next step starts, so 256 never overwrites an
+    unread one), ASYNCHRONOUS publication (the writer's thread fragments and
+    sends, so write() returns without waiting for the socket), and a 10 ms
+    heartbeat so a lost fragment is repaired within about 10 ms instead of
+    the step writers' 100 ms.
   * Participant lease 1.5 s, announced every 0.25 s: a killed process is
     noticed by its peers well within the 2 s the run allows to report it.
 -->
@@ -58,6 +66,23 @@
     </data_writer>
     <data_reader profile_name="edl_step_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="edl_patch_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_reader profile_name="edl_patch_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

@@ -49,6 +49,7 @@ inline constexpr char kBodyState[] = "edl/body/state";
 inline constexpr char kBodyLoads[] = "edl/body/loads";
 inline constexpr char kAtmosphere[] = "edl/environment/atmosphere";
 inline constexpr char kTerrainHeight[] = "edl/terrain/height";
+inline constexpr char kTerrainPatch[] = "edl/terrain/patch";  // only with terrain.server.transport: dds
 inline constexpr char kAltimeter[] = "edl/instruments/altimeter";
 inline constexpr char kCommand[] = "edl/command";
 inline constexpr char kEvent[] = "edl/event";
@@ -64,6 +65,9 @@ inline constexpr char kConfigWriter[] = "edl_config_writer";  // reliable, trans
 inline constexpr char kConfigReader[] = "edl_config_reader";
 inline constexpr char kEventWriter[] = "edl_event_writer";  // reliable, volatile, keep-last 256
 inline constexpr char kEventReader[] = "edl_event_reader";
+inline constexpr char kPatchWriter[] = "edl_patch_writer";  // large samples: reliable, volatile, keep-last 256, asynchronous
+inline constexpr char kPatchReader[] = "edl_patch_reader";
+inline constexpr int kPatchDepth = 256;  // the history depth of both (edl_qos.xml)
 }  // namespace qos
 
 // The acknowledgement of service s goes to AckConsumer(s) only: a service
@@ -100,6 +104,8 @@ inline const std::vector<TopicWiring>& Wiring() {
       {topics::kBodyLoads, S::kDynamics, {}},
       {topics::kAtmosphere, S::kEnvironment, {}},
       {topics::kTerrainHeight, S::kTerrain, {}},
+      // Only when the scenario sends terrain patches over DDS.
+      {topics::kTerrainPatch, S::kTerrain, {S::kInstruments}},
       {topics::kAltimeter, S::kInstruments, {}},
       {topics::kCommand, S::kStatemachine, {S::kDynamics, S::kEnvironment, S::kInstruments}},
       {topics::kMachineStatus, S::kStatemachine, {}},

@@ -1,5 +1,6 @@
 #include "instruments_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,11 +42,6 @@ InstrumentsConfig ParseInstrumentsConfig(const config::Node& root) {
     s.config.max_range = a.Number("max_range_m", s.config.max_range, config::kPositive);
     s.enabled = a.Bool("enabled", true);
     s.pointing = terrain::ParsePointing(a, s.config.name, s.body_id);
-    // The instruments start each step on the terrain's acknowledgement, which
-    // carries no body attitude yet: only the terrain server's Oracle could
-    // use a body-axes boresight, so it is refused here rather than ignored.
-    if (s.pointing.body_frame)
-      a.FailKey("boresight_B", "not supported by the instruments service yet (no body attitude reaches it); use boresight_L");
     if (const auto j = a.OptionalChild("pointing_jump")) {
       s.has_jump = true;
       s.jump_t = j->Number("t_s", config::kNonNegative);
@@ -71,7 +67,11 @@ void InstrumentsNode::Configure(const config::Node& scenario, std::uint64_t seed
   }
   writer_ = MakeWriter<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>(
       topics::kAltimeter, qos::kStepWriter, SubscriberCount(topics::kAltimeter));
-  log().info("{} altimeter(s){}", units_.size(), config_.server ? ", on the terrain server's patches" : "");
+  if (config_.server && config_.server->transport == "dds") {
+    patches_ = MakeInbox<msg::TerrainPatch, msg::TerrainPatchPubSubType>(topics::kTerrainPatch, qos::kPatchReader, 1);
+  }
+  log().info("{} altimeter(s){}", units_.size(),
+             !config_.server ? "" : patches_ ? ", on the terrain server's patches (over DDS)" : ", on the terrain server's patches (shared memory)");
 }
 
 void TerrainServingStats::Add(double t, Served s, int level, bool hit) {
@@ -148,6 +148,54 @@ void InstrumentsNode::WriteTerrainReport() {
   if (!f) throw std::runtime_error("cannot write " + out.string());
 }
 
+// Transport dds: the terrain's acknowledgement of step k says how many
+// TerrainPatch samples it published for k; wait for all of them (they travel
+// on their own topic and may arrive after the acknowledgement), then stage
+// them in upload order.
+void InstrumentsNode::ReceivePatches(std::uint64_t k) {
+  const auto& status = UpstreamAck().terrain_server();
+  if (status.size() != 1)
+    throw std::runtime_error("the terrain's acknowledgement of step " + std::to_string(k) +
+                             " carries no terrain-server status (transport dds)");
+  const msg::TerrainServerStatus& st = status.front();
+  const std::uint32_t n = st.patches();
+  WaitFor([&] { return patches_->CountAt(k) >= n; }, "the terrain patches of the step (transport dds)");
+  std::vector<msg::TerrainPatch> got = *patches_->At(k);
+  patches_->EraseBefore(k + 1);
+  if (got.size() != n)
+    throw std::runtime_error("terrain patches of step " + std::to_string(k) + ": " + std::to_string(got.size()) +
+                             " received, " + std::to_string(n) + " announced");
+  std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.index() < b.index(); });
+  for (std::uint32_t i = 0; i < n; ++i) {
+    msg::TerrainPatch& m = got[i];
+    if (m.index() != i)
+      throw std::runtime_error("terrain patches of step " + std::to_string(k) + ": patch number " + std::to_string(i) +
+                               " missing or repeated");
+    ViewPatch v;
+    v.patch.key = terrain::PatchKey{m.level(), m.row0(), m.col0(), m.rows(), m.cols()};
+    v.patch.step = m.step_rad();
+    v.patch.height = std::move(m.height());
+    v.role = static_cast<terrain::SlotRole>(m.role());
+    v.instrument = m.instrument();
+    try {
+      received_->Stage(m.slot(), std::move(v));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error("step " + std::to_string(k) + ": " + e.what());
+    }
+  }
+  terrain::ServerStats s;
+  s.patches_generated = st.patches_generated();
+  s.backups_generated = st.backups_generated();
+  s.pixels_generated = st.pixels_generated();
+  s.late_patches = st.late_patches();
+  s.worst_lateness = st.worst_lateness_s();
+  s.mean_generation_ns_per_px = st.mean_generation_ns_per_px();
+  s.mean_transport_ns_per_px = st.mean_transport_ns_per_px();
+  s.dropped_needs = st.dropped_needs();
+  s.latency_steps = st.latency_steps();
+  received_->SetServerStats(s);
+}
+
 bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
   for (const msg::Command& c : Commands()) {
     bool found = false;
@@ -162,10 +210,17 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
     if (!found) throw std::runtime_error("command for unknown instrument '" + c.target_name() + "'");
   }
   if (config_.server && !view_) {
-    // The terrain created the buffers before it acknowledged step 0.
-    view_ = std::make_unique<BufferedTerrainView>(terrain::PatchSegmentName(run_id()), config_.server->oracle.pyramid,
-                                                  config_.reference_radius);
+    if (patches_) {
+      auto v = std::make_unique<ReceivedTerrainView>(config_.server->oracle.pyramid, config_.reference_radius);
+      received_ = v.get();
+      view_ = std::move(v);
+    } else {
+      // The terrain created the buffers before it acknowledged step 0.
+      view_ = std::make_unique<BufferedTerrainView>(terrain::PatchSegmentName(run_id()), config_.server->oracle.pyramid,
+                                                    config_.reference_radius);
+    }
   }
+  if (received_) ReceivePatches(k);
   if (view_) view_->Refresh();  // adopt the patches announced for step k
   // The terrain heights of step k come with the terrain's acknowledgement.
   const auto& heights = UpstreamAck().terrain();
@@ -176,21 +231,33 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
       if (s.body_id() == u.setup.body_id) h = &s;
     }
     if (h == nullptr) throw std::runtime_error("no terrain height for the body of " + u.setup.config.name);
-    // Beam along the local vertical (nadir): the true range is the height
-    // above the terrain. Pointing with attitude comes with the 6-DOF bodies.
-    double true_range = h->valid() ? h->height_above_terrain() : -1.0;
+    // The boresight in local NED at step k: fixed in NED (boresight_L), or
+    // fixed in the body axes (boresight_B) and turned by the body's attitude
+    // of step k, which the terrain's height carries (q_PB). A pointing jump
+    // then tilts it toward north about the local east axis.
+    const double lat = h->lat_deg() * kDegToRad, lon = h->lon_deg() * kDegToRad;
+    const Mat3 R_PL = RotationPL(lat, lon);
+    Vec3 b_L = u.setup.pointing.boresight_L;
+    if (u.setup.pointing.body_frame) {
+      const Quat q_PB = Quat(h->q_PB()[0], h->q_PB()[1], h->q_PB()[2], h->q_PB()[3]).normalized();
+      b_L = R_PL.transpose() * (q_PB * u.setup.pointing.boresight_B);
+    }
+    const double ts = static_cast<double>(t) * 1e-9;
+    if (u.setup.has_jump && ts >= u.setup.jump_t) {
+      const double c = std::cos(u.setup.jump_tilt), sn = std::sin(u.setup.jump_tilt);
+      b_L = Vec3(c * b_L.x() + sn * b_L.z(), b_L.y(), -sn * b_L.x() + c * b_L.z());
+    }
+    b_L.normalize();
+    // Without a terrain server: the slant range to a level plane at the
+    // terrain height below (no return when the beam points at or above the
+    // horizon).
+    double true_range = -1.0;
+    if (h->valid() && b_L.z() > 0.0) true_range = h->height_above_terrain() / b_L.z();
     if (view_) {
       // With a terrain server: cast the boresight against the staged patches.
-      const double lat = h->lat_deg() * kDegToRad, lon = h->lon_deg() * kDegToRad;
       const double alt = h->height() + h->height_above_terrain();
       const Vec3 p_P = FromSpherical(lat, lon, config_.reference_radius + alt);
-      Vec3 b_L = u.setup.pointing.boresight_L;
-      const double ts = static_cast<double>(t) * 1e-9;
-      if (u.setup.has_jump && ts >= u.setup.jump_t) {
-        const double c = std::cos(u.setup.jump_tilt), sn = std::sin(u.setup.jump_tilt);
-        b_L = Vec3(c * b_L.x() + sn * b_L.z(), b_L.y(), -sn * b_L.x() + c * b_L.z());
-      }
-      const Vec3 d_P = RotationPL(lat, lon) * b_L;
+      const Vec3 d_P = R_PL * b_L;
       const RayAnswer r = view_->view().Ray(p_P, d_P, u.setup.config.max_range, u.setup.pointing.angular_resolution,
                                             static_cast<std::uint32_t>(&u - units_.data()));
       u.serving.Add(ts, r.answered ? r.served : Served::kUnanswered, r.level, r.answered && r.hit);
@@ -201,7 +268,7 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
       } else {
         // Beyond max range: the flat-ground slant range below (the reading is
         // invalid either way), kept above max_range.
-        const double cos_off = std::max(b_L.z() / b_L.norm(), 1e-3);
+        const double cos_off = std::max(b_L.z(), 1e-3);
         true_range = std::max(h->height_above_terrain() / cos_off,
                               std::nextafter(u.setup.config.max_range, std::numeric_limits<double>::infinity()));
       }

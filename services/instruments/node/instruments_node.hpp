@@ -77,7 +77,10 @@ class InstrumentsNode : public ServiceNode {
   };
   void OnStop() override;  // logs the terrain report and writes terrain_report.json
   void WriteTerrainReport();
-  std::unique_ptr<BufferedTerrainView> view_;
+  std::unique_ptr<StagedTerrain> view_;
+  ReceivedTerrainView* received_{nullptr};  // view_, with transport dds
+  std::unique_ptr<dds::StepInbox<msg::TerrainPatch, msg::TerrainPatchPubSubType>> patches_;  // transport dds
+  void ReceivePatches(std::uint64_t k);
   InstrumentsConfig config_;
   std::vector<Unit> units_;
   std::unique_ptr<dds::Writer<msg::AltimeterMeasurement, msg::AltimeterMeasurementPubSubType>> writer_;

@@ -124,6 +124,53 @@ TerrainServiceConfig ParseTerrainConfig(const config::Node& root, std::uint64_t 
   return cfg;
 }
 
+void DdsPatchSink::Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,
+                         std::uint64_t uploaded_step) {
+  if (uploaded_step != step_) {
+    step_ = uploaded_step;
+    count_ = 0;
+  }
+  if (count_ >= static_cast<std::uint32_t>(qos::kPatchDepth)) {
+    throw std::runtime_error("terrain server: more than " + std::to_string(qos::kPatchDepth) + " patches uploaded in step " +
+                             std::to_string(uploaded_step) +
+                             ", more than the DDS patch history holds (edl_patch_writer); lower "
+                             "terrain.server.budget_px_per_step or use transport shm");
+  }
+  msg::TerrainPatch m;
+  m.run_id(run_id_);
+  m.step(uploaded_step);
+  m.index(count_);
+  m.slot(slot);
+  m.role(static_cast<std::int32_t>(role));
+  m.instrument(instrument);
+  m.level(patch.key.level);
+  m.row0(patch.key.row0);
+  m.col0(patch.key.col0);
+  m.rows(patch.key.rows);
+  m.cols(patch.key.cols);
+  m.step_rad(patch.step);
+  m.height(patch.height);
+  writer_.Write(m);
+  ++count_;
+}
+
+msg::TerrainServerStatus DdsPatchSink::Status(std::uint64_t k) const {
+  msg::TerrainServerStatus s;
+  s.run_id(run_id_);
+  s.step(k);
+  s.patches(step_ == k ? count_ : 0);
+  s.patches_generated(stats_.patches_generated);
+  s.backups_generated(stats_.backups_generated);
+  s.pixels_generated(stats_.pixels_generated);
+  s.late_patches(stats_.late_patches);
+  s.worst_lateness_s(stats_.worst_lateness);
+  s.mean_generation_ns_per_px(stats_.mean_generation_ns_per_px);
+  s.mean_transport_ns_per_px(stats_.mean_transport_ns_per_px);
+  s.dropped_needs(stats_.dropped_needs);
+  s.latency_steps(stats_.latency_steps);
+  return s;
+}
+
 void TerrainNode::Configure(const config::Node& scenario, std::uint64_t seed) {
   config_ = ParseTerrainConfig(scenario, seed);
   writer_ = MakeWriter<msg::TerrainHeight, msg::TerrainHeightPubSubType>(topics::kTerrainHeight, qos::kStepWriter,
@@ -134,7 +181,16 @@ void TerrainNode::Configure(const config::Node& scenario, std::uint64_t seed) {
     // are sampled onto the patch grid.
     std::shared_ptr<const PatchGenerator> gen = config_.generator;
     if (!gen) gen = std::make_shared<SampledSourceGenerator>(config_.stack, config_.server->oracle.pyramid);
-    server_ = std::make_unique<TerrainServer>(*config_.server, gen, config_.pointings, PatchSegmentName(run_id()));
+    if (config_.server->transport == "dds") {
+      // Patches as DDS samples to the instruments (which may be on another host).
+      patch_writer_ = MakeWriter<msg::TerrainPatch, msg::TerrainPatchPubSubType>(topics::kTerrainPatch, qos::kPatchWriter,
+                                                                                 SubscriberCount(topics::kTerrainPatch));
+      auto sink = std::make_unique<DdsPatchSink>(*patch_writer_, run_id());
+      dds_sink_ = sink.get();
+      server_ = std::make_unique<TerrainServer>(*config_.server, gen, config_.pointings, std::move(sink));
+    } else {
+      server_ = std::make_unique<TerrainServer>(*config_.server, gen, config_.pointings, PatchSegmentName(run_id()));
+    }
     log().info("terrain server: transport {}, oracle {}, horizon {} s, latency {} steps, {} instrument(s), {} tile slots, budget {} px/step",
                config_.server->transport, config_.server->use_oracle ? "on" : "off", config_.server->oracle.horizon,
                config_.server->scheduler.latency_steps, config_.pointings.size(), config_.server->scheduler.tile_slots,
@@ -174,6 +230,7 @@ bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     out.height(a.answer.valid ? a.answer.height : 0.0);
     out.height_above_terrain(s.alt() - out.height());
     for (int i = 0; i < 3; ++i) out.normal_P()[i] = a.answer.valid ? a.answer.normal_P[i] : 0.0;
+    for (int i = 0; i < 4; ++i) out.q_PB()[i] = s.q_PB()[i];
     out.source(a.source_index >= 0 ? config_.stack->source(static_cast<std::size_t>(a.source_index)).Describe() : "none");
     writer_->Write(out);
     Ack().terrain().push_back(out);
@@ -188,6 +245,9 @@ bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
                         Quat(s.q_PB()[0], s.q_PB()[1], s.q_PB()[2], s.q_PB()[3])});
     }
     server_->Step(k, static_cast<double>(t) * 1e-9, static_cast<double>(dt) * 1e-9, bodies);
+    // Over DDS the acknowledgement says how many patch samples of step k the
+    // instruments must have before they start k.
+    if (dds_sink_ != nullptr) Ack().terrain_server().push_back(dds_sink_->Status(k));
     const ServerStats st = server_->Stats();
     if (st.late_patches > logged_late_ && (logged_late_ == 0 || st.late_patches >= 2 * logged_late_)) {
       log().warn("terrain server: {} patch(es) uploaded late so far, worst {:.3f} s", st.late_patches, st.worst_lateness);

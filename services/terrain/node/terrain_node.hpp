@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "edl/node.hpp"
@@ -36,6 +37,31 @@ struct TerrainServiceConfig {
 // config::ConfigError.
 TerrainServiceConfig ParseTerrainConfig(const config::Node& root, std::uint64_t run_seed = 0);
 
+// The DDS transport of the terrain server's patches (terrain.server.transport:
+// dds), the one that crosses hosts: each upload is published at once as one
+// TerrainPatch sample (so the server's measured transport time is the
+// publication's), numbered within its step; the statistics are kept for the
+// step's acknowledgement (TerrainServerStatus).
+class DdsPatchSink : public PatchSink {
+ public:
+  using PatchWriter = dds::Writer<msg::TerrainPatch, msg::TerrainPatchPubSubType>;
+  DdsPatchSink(PatchWriter& writer, std::string run_id) : writer_(writer), run_id_(std::move(run_id)) {}
+  // Throws std::runtime_error if a step uploads more patches than the
+  // writer's history holds (edl_patch_writer: qos::kPatchDepth).
+  void Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,
+             std::uint64_t uploaded_step) override;
+  void WriteStats(const ServerStats& stats) override { stats_ = stats; }
+  // The status of step k: patches published for k, and the statistics.
+  msg::TerrainServerStatus Status(std::uint64_t k) const;
+
+ private:
+  PatchWriter& writer_;
+  std::string run_id_;
+  std::uint64_t step_{0};
+  std::uint32_t count_{0};  // patches published for step_
+  ServerStats stats_;
+};
+
 class TerrainNode : public ServiceNode {
  public:
   explicit TerrainNode(NodeOptions options) : ServiceNode(Service::kTerrain, std::move(options)) {}
@@ -48,6 +74,8 @@ class TerrainNode : public ServiceNode {
   TerrainServiceConfig config_;
   std::unique_ptr<dds::Writer<msg::TerrainHeight, msg::TerrainHeightPubSubType>> writer_;
   std::unique_ptr<TerrainServer> server_;
+  std::unique_ptr<DdsPatchSink::PatchWriter> patch_writer_;  // transport dds
+  DdsPatchSink* dds_sink_{nullptr};                          // owned by server_
   std::uint64_t logged_late_{0};
 
   void OnStop() override;  // logs the server's statistics

@@ -197,4 +197,39 @@ int BufferedTerrainView::Refresh() {
   return switched;
 }
 
+ReceivedTerrainView::ReceivedTerrainView(terrain::PyramidConfig pyramid, double reference_radius)
+    : view_(pyramid, reference_radius) {}
+
+void ReceivedTerrainView::Stage(std::uint32_t slot, ViewPatch patch) {
+  const terrain::PatchKey& k = patch.patch.key;
+  const std::string what = "terrain patch for slot " + std::to_string(slot) + ": ";
+  if (k.rows <= 0 || k.cols <= 0)
+    throw std::invalid_argument(what + "rows and cols must be positive (got " + std::to_string(k.rows) + " x " +
+                                std::to_string(k.cols) + ")");
+  if (patch.patch.height.size() != static_cast<std::size_t>(k.rows) * static_cast<std::size_t>(k.cols))
+    throw std::invalid_argument(what + std::to_string(patch.patch.height.size()) + " heights for " +
+                                std::to_string(k.rows) + " x " + std::to_string(k.cols) + " samples");
+  if (k.level < 0 || k.level > view_.pyramid().max_level)
+    throw std::invalid_argument(what + "level " + std::to_string(k.level) + " outside the pyramid (0.." +
+                                std::to_string(view_.pyramid().max_level) + ")");
+  const double step = terrain::LevelStep(view_.pyramid(), k.level);
+  if (!(std::abs(patch.patch.step - step) <= 1e-12 * step))
+    throw std::invalid_argument(what + "grid step " + std::to_string(patch.patch.step) + " rad is not level " +
+                                std::to_string(k.level) + "'s");
+  if (patch.role != terrain::SlotRole::kTile && patch.role != terrain::SlotRole::kBackup)
+    throw std::invalid_argument(what + "role " + std::to_string(static_cast<int>(patch.role)) + " is neither tile (1) nor backup (2)");
+  for (const float h : patch.patch.height) {
+    if (!std::isfinite(h)) throw std::invalid_argument(what + "a height is not finite");
+  }
+  pending_[slot] = std::move(patch);
+}
+
+int ReceivedTerrainView::Refresh() {
+  const int switched = static_cast<int>(pending_.size());
+  for (auto& [slot, p] : pending_) view_.Set(slot, std::move(p));
+  pending_.clear();
+  switches_ += static_cast<std::uint64_t>(switched);
+  return switched;
+}
+
 }  // namespace edl::instruments

@@ -131,25 +131,38 @@ TEST(TerrainViewOffNominal, RayOverNoTerrainIsUnanswered) {
 // answered at the requested resolution; after a pointing jump the Oracle was
 // not told about, the footprint falls outside the staged tiles and the
 // instrument's backup answers.
-TEST(TerrainServerAndView, PointingJumpFallsBackToBackup) {
+// A server over synthetic cratered terrain: craters up to 300 m (60 m deep
+// at most) on a fractal base with no wavelength beyond the 1 km level (relief
+// ~12 m); one nadir altimeter with a 1.6 km range on body 1.
+struct ServerSetup {
   terrain::TerrainServerConfig sc;
-  sc.oracle.reference_radius = kR;
-  sc.oracle.relief = 60.0;
-  sc.oracle.latency = 0.1;
-  sc.scheduler.latency_steps = 10;
-  // Synthetic cratered terrain: craters up to 300 m (60 m deep at most) on a
-  // fractal base with no wavelength beyond the 1 km level (relief ~12 m).
+  std::shared_ptr<terrain::CompositeTerrain> gen;
+  terrain::InstrumentPointing ip;
+};
+ServerSetup SyntheticServer() {
+  ServerSetup s;
+  s.sc.oracle.reference_radius = kR;
+  s.sc.oracle.relief = 60.0;
+  s.sc.oracle.latency = 0.1;
+  s.sc.scheduler.latency_steps = 10;
   terrain::CompositeConfig cc;
   cc.common.radius = kR;
-  cc.common.pyramid = sc.oracle.pyramid;
+  cc.common.pyramid = s.sc.oracle.pyramid;
   cc.crater.d_max = 300.0;
   cc.fractal.coarsest_level = 0;
-  auto gen = std::make_shared<terrain::CompositeTerrain>(cc);
-  terrain::InstrumentPointing ip;
-  ip.name = "alt";
-  ip.body_id = 1;
-  ip.max_range = 1600.0;
-  ip.field_of_regard = 30.0 * kDegToRad;
+  s.gen = std::make_shared<terrain::CompositeTerrain>(cc);
+  s.ip.name = "alt";
+  s.ip.body_id = 1;
+  s.ip.max_range = 1600.0;
+  s.ip.field_of_regard = 30.0 * kDegToRad;
+  return s;
+}
+
+TEST(TerrainServerAndView, PointingJumpFallsBackToBackup) {
+  const ServerSetup setup = SyntheticServer();
+  const auto& sc = setup.sc;
+  const auto& gen = setup.gen;
+  const auto& ip = setup.ip;
   const std::string seg = "/edl-test-view-" + std::to_string(::getpid());
   terrain::TerrainServer server(sc, gen, {ip}, seg);
   BufferedTerrainView view(seg, sc.oracle.pyramid, kR);
@@ -234,6 +247,125 @@ TEST(TerrainServerAndView, PacedLatencyFollowsMeasuredGeneration) {
       EXPECT_GT(server.Stats().worst_lateness, 1.0);
     }
   }
+}
+
+
+// The message transport (DDS) against the shared-memory one: two servers,
+// identical but for the sink, one writing the segment, the other handing
+// every upload to a ReceivedTerrainView as a message would (a copy of the
+// patch). At every step both views adopt the same patches: the same switch
+// counts and bit-identical ray answers, served from the same levels.
+class MessageSink : public terrain::PatchSink {
+ public:
+  explicit MessageSink(ReceivedTerrainView& view) : view_(view) {}
+  void Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,
+             std::uint64_t /*uploaded_step*/) override {
+    view_.Stage(slot, ViewPatch{patch, role, instrument});
+    ++writes;
+  }
+  void WriteStats(const terrain::ServerStats& stats) override { view_.SetServerStats(stats); }
+  int writes{0};
+
+ private:
+  ReceivedTerrainView& view_;
+};
+
+TEST(TerrainServerAndView, MessageTransportMatchesSharedMemory) {
+  ServerSetup setup = SyntheticServer();
+  setup.sc.scheduler.budget_px_per_step = 20000;  // tiles are deferred too
+  const auto& sc = setup.sc;
+  const auto& gen = setup.gen;
+  const auto& ip = setup.ip;
+  const std::string seg = "/edl-test-msg-" + std::to_string(::getpid());
+  terrain::TerrainServer shm(sc, gen, {ip}, seg);
+  BufferedTerrainView shm_view(seg, sc.oracle.pyramid, kR);
+  ReceivedTerrainView msg_view(sc.oracle.pyramid, kR);
+  terrain::TerrainServerConfig dc = sc;
+  dc.transport = "dds";
+  auto sink = std::make_unique<MessageSink>(msg_view);
+  MessageSink* raw = sink.get();
+  terrain::TerrainServer msg(dc, gen, {ip}, std::move(sink));
+
+  const double lat = 22.6 * kDegToRad, lon = -21.8 * kDegToRad;
+  const Mat3 R_PL = RotationPL(lat, lon);
+  terrain::BodyKinematics b;
+  b.body_id = 1;
+  const Vec3 p0 = FromSpherical(lat, lon, kR + 1200.0);
+  b.v_PB_P = R_PL * Vec3(8.0, -3.0, 40.0);
+  int hits = 0;
+  const double dt = 0.01;
+  for (std::uint64_t k = 0; k < 600; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    b.p_PB_P = p0 + b.v_PB_P * t;
+    shm.Step(k, t, dt, {b});
+    msg.Step(k, t, dt, {b});
+    ASSERT_EQ(shm_view.Refresh(), msg_view.Refresh()) << "step " << k;
+    const Spherical s = ToSpherical(b.p_PB_P);
+    const Vec3 d = RotationPL(s.lat, s.lon) * Vec3(0.2, 0.1, 1.0).normalized();
+    const RayAnswer a = shm_view.view().Ray(b.p_PB_P, d, ip.max_range, ip.angular_resolution, 0);
+    const RayAnswer m = msg_view.view().Ray(b.p_PB_P, d, ip.max_range, ip.angular_resolution, 0);
+    ASSERT_EQ(a.answered, m.answered) << "step " << k;
+    ASSERT_EQ(a.hit, m.hit) << "step " << k;
+    ASSERT_EQ(a.range, m.range) << "step " << k;
+    ASSERT_EQ(a.level, m.level) << "step " << k;
+    ASSERT_EQ(a.served, m.served) << "step " << k;
+    hits += a.hit;
+  }
+  EXPECT_EQ(hits, 600);
+  EXPECT_GT(raw->writes, 10);
+  EXPECT_EQ(shm_view.switches(), msg_view.switches());
+  EXPECT_EQ(shm_view.view().patch_count(), msg_view.view().patch_count());
+  EXPECT_EQ(msg_view.ServerStats().patches_generated, shm_view.ServerStats().patches_generated);
+  EXPECT_GT(msg_view.ServerStats().patches_generated, 0U);
+}
+
+TEST(ReceivedTerrainView, LastPatchStagedForASlotWinsAndCountsOneSwitch) {
+  const PyramidConfig p;
+  ReceivedTerrainView v(p, kR);
+  v.Stage(3, {PlanePatch(p, 10, 0.1, 0.2, 9, 1.0, 0.0, 0.0), SlotRole::kTile, 0});
+  v.Stage(3, {PlanePatch(p, 10, 0.1, 0.2, 9, 7.0, 0.0, 0.0), SlotRole::kTile, 0});
+  EXPECT_EQ(v.view().patch_count(), 0U);  // nothing adopted before the refresh
+  EXPECT_EQ(v.Refresh(), 1);
+  EXPECT_EQ(v.switches(), 1U);
+  const HeightAnswer a = v.view().Height(0.1, 0.2, 10, 0);
+  ASSERT_TRUE(a.valid);
+  EXPECT_FLOAT_EQ(static_cast<float>(a.height), 7.0F);
+  EXPECT_EQ(v.Refresh(), 0);
+}
+
+std::string StageError(ReceivedTerrainView& v, ViewPatch p) {
+  try {
+    v.Stage(5, std::move(p));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReceivedTerrainViewOffNominal, MalformedPatchesAreRefusedNamingTheSlot) {
+  const PyramidConfig p;
+  ReceivedTerrainView v(p, kR);
+  const ViewPatch good{PlanePatch(p, 10, 0.1, 0.2, 9, 1.0, 0.0, 0.0), SlotRole::kTile, 0};
+  ViewPatch short_heights = good;
+  short_heights.patch.height.pop_back();
+  EXPECT_NE(StageError(v, short_heights).find("slot 5: 80 heights for 9 x 9"), std::string::npos);
+  ViewPatch zero = good;
+  zero.patch.key.rows = 0;
+  EXPECT_NE(StageError(v, zero).find("rows and cols must be positive"), std::string::npos);
+  ViewPatch deep = good;
+  deep.patch.key.level = p.max_level + 1;
+  EXPECT_NE(StageError(v, deep).find("outside the pyramid"), std::string::npos);
+  ViewPatch wrong_step = good;
+  wrong_step.patch.step *= 2.0;
+  EXPECT_NE(StageError(v, wrong_step).find("is not level 10's"), std::string::npos);
+  ViewPatch nan = good;
+  nan.patch.height[4] = std::nanf("");
+  EXPECT_NE(StageError(v, nan).find("not finite"), std::string::npos);
+  ViewPatch empty_role = good;
+  empty_role.role = SlotRole::kEmpty;
+  EXPECT_NE(StageError(v, empty_role).find("neither tile (1) nor backup (2)"), std::string::npos);
+  EXPECT_EQ(StageError(v, good), "");
+  EXPECT_EQ(v.Refresh(), 1);  // only the good one was queued
 }
 
 }  // namespace

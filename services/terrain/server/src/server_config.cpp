@@ -11,7 +11,6 @@ std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, 
   if (!s) return std::nullopt;
   TerrainServerConfig c;
   c.transport = s->OneOf("transport", {"shm", "dds"}, "shm");
-  if (c.transport == "dds") s->FailKey("transport", "the DDS transport of terrain patches is not implemented yet; use shm");
   c.use_oracle = s->Bool("oracle", true);
   OracleConfig& o = c.oracle;
   o.horizon = s->Number("horizon_s", o.horizon, {0.0, 600.0});

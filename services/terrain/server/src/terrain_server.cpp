@@ -26,17 +26,32 @@ std::uint32_t SlotFloats(const OracleConfig& c) {
 
 TerrainServer::TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
                              std::vector<InstrumentPointing> instruments, const std::string& segment)
+    : TerrainServer(config, std::move(generator), instruments,
+                    config.transport == "shm"
+                        ? std::make_unique<PatchBufferWriter>(
+                              segment, static_cast<std::uint32_t>(instruments.size()) + Checked(config.scheduler).tile_slots,
+                              SlotFloats(config.oracle))
+                        : throw std::invalid_argument("terrain server: transport '" + config.transport +
+                                                      "' needs a patch sink from the node (shared memory is 'shm')")) {}
+
+TerrainServer::TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
+                             std::vector<InstrumentPointing> instruments, std::unique_ptr<PatchSink> sink)
     : config_(config),
       generator_(std::move(generator)),
       instruments_(std::move(instruments)),
       oracle_(config_.oracle),
       scheduler_(Checked(config_.scheduler), static_cast<std::uint32_t>(instruments_.size())),
-      writer_(segment, static_cast<std::uint32_t>(instruments_.size()) + config_.scheduler.tile_slots,
-              SlotFloats(config_.oracle)) {
+      sink_(std::move(sink)) {
   if (!generator_) throw std::invalid_argument("terrain server: generator is null");
-  if (config_.transport != "shm") throw std::invalid_argument("terrain server: transport '" + config_.transport + "' is not implemented (shm only)");
+  if (!sink_) throw std::invalid_argument("terrain server: patch sink is null");
+  if (config_.transport != "shm" && config_.transport != "dds")
+    throw std::invalid_argument("terrain server: unknown transport '" + config_.transport + "' (shm or dds)");
   for (const auto& p : instruments_) Validate(p);
-  writer_.WriteStats(Stats());
+  sink_->WriteStats(Stats());
+}
+
+std::uint32_t TerrainServer::slot_count() const {
+  return static_cast<std::uint32_t>(instruments_.size()) + config_.scheduler.tile_slots;
 }
 
 TerrainServer::StepResult TerrainServer::Step(std::uint64_t k, double t, double dt,
@@ -85,13 +100,13 @@ TerrainServer::StepResult TerrainServer::Step(std::uint64_t k, double t, double 
     auto it = generated_.find({u.key.level, u.key.row0, u.key.col0, u.key.rows, u.key.cols});
     if (it == generated_.end()) throw std::logic_error("terrain server: upload of a patch never generated");
     const auto t0 = std::chrono::steady_clock::now();
-    writer_.Write(u.slot, it->second, u.role, u.instrument, k);
+    sink_->Write(u.slot, it->second, u.role, u.instrument, k);
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     Average(transport_ns_per_px_, have_transport_, ns / static_cast<double>(it->second.height.size()));
     generated_.erase(it);
     ++r.uploaded;
   }
-  if (r.generated > 0 || r.uploaded > 0) writer_.WriteStats(Stats());
+  if (r.generated > 0 || r.uploaded > 0) sink_->WriteStats(Stats());
   return r;
 }
 

@@ -5,14 +5,17 @@
 // and bisects the crossing. Every answer says which level served it and how
 // (at the requested resolution, coarser, backup, unanswered).
 //
-// TerrainView holds its own copies of the patches; BufferedTerrainView keeps
-// them in step with the shared-memory buffers (patch_buffer.hpp): Refresh(),
-// called at a step boundary, adopts every slot that changed (a buffer switch)
-// and never keeps a torn copy, so queries inside a step always see one
-// consistent set of patches.
+// TerrainView holds its own copies of the patches. A StagedTerrain keeps a
+// TerrainView in step with the server's transport: BufferedTerrainView with
+// the shared-memory buffers (patch_buffer.hpp; one host), ReceivedTerrainView
+// with patches that arrive as messages (the DDS transport; across hosts).
+// Refresh(), called at a step boundary, adopts every slot that changed (a
+// buffer switch) and never keeps a torn copy, so queries inside a step always
+// see one consistent set of patches.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -90,18 +93,31 @@ class TerrainView {
   void Reorder();
 };
 
-class BufferedTerrainView {
+// The instrument's side of a patch transport.
+class StagedTerrain {
+ public:
+  virtual ~StagedTerrain() = default;
+  // Adopts the patches staged since the last refresh; returns the number of
+  // buffer switches (slots whose content changed).
+  virtual int Refresh() = 0;
+  virtual const TerrainView& view() const = 0;
+  virtual terrain::ServerStats ServerStats() const = 0;
+  virtual std::uint64_t switches() const = 0;
+  virtual std::uint64_t torn_retries() const = 0;
+};
+
+class BufferedTerrainView : public StagedTerrain {
  public:
   // Opens the segment (std::runtime_error if absent).
   BufferedTerrainView(const std::string& segment, terrain::PyramidConfig pyramid, double reference_radius);
   // Adopts every slot whose sequence changed since the last refresh. Returns
   // the number of buffer switches made. A slot caught mid-write is retried
   // (bounded), then left at its old copy until the next refresh.
-  int Refresh();
-  const TerrainView& view() const { return view_; }
-  terrain::ServerStats ServerStats() const { return reader_.ReadStats(); }
-  std::uint64_t switches() const { return switches_; }
-  std::uint64_t torn_retries() const { return torn_retries_; }
+  int Refresh() override;
+  const TerrainView& view() const override { return view_; }
+  terrain::ServerStats ServerStats() const override { return reader_.ReadStats(); }
+  std::uint64_t switches() const override { return switches_; }
+  std::uint64_t torn_retries() const override { return torn_retries_; }
 
  private:
   terrain::PatchBufferReader reader_;
@@ -109,6 +125,35 @@ class BufferedTerrainView {
   std::vector<std::uint64_t> seen_;
   std::uint64_t switches_{0};
   std::uint64_t torn_retries_{0};
+};
+
+// Patches received as whole messages (the DDS transport): Stage() queues a
+// patch for its slot, Refresh() adopts the queued slots in slot order (one
+// buffer switch per slot, the last patch staged for a slot winning, as the
+// shared-memory buffers would show it), so a run sees the same patches at
+// the same steps over either transport. A message is never torn.
+class ReceivedTerrainView : public StagedTerrain {
+ public:
+  // Throws std::invalid_argument if reference_radius <= 0.
+  ReceivedTerrainView(terrain::PyramidConfig pyramid, double reference_radius);
+  // Queues `patch` for `slot`. Throws std::invalid_argument naming what is
+  // wrong if the patch is malformed: rows or cols not positive, a height
+  // count other than rows x cols, a level outside the pyramid, a grid step
+  // other than the level's, a non-finite height, or a role other than tile
+  // or backup.
+  void Stage(std::uint32_t slot, ViewPatch patch);
+  void SetServerStats(const terrain::ServerStats& stats) { stats_ = stats; }
+  int Refresh() override;
+  const TerrainView& view() const override { return view_; }
+  terrain::ServerStats ServerStats() const override { return stats_; }
+  std::uint64_t switches() const override { return switches_; }
+  std::uint64_t torn_retries() const override { return 0; }
+
+ private:
+  TerrainView view_;
+  std::map<std::uint32_t, ViewPatch> pending_;
+  terrain::ServerStats stats_;
+  std::uint64_t switches_{0};
 };
 
 }  // namespace edl::instruments

@@ -55,21 +55,33 @@ struct SlotCopy {
 
 std::string PatchSegmentName(const std::string& run_id);
 
-class PatchBufferWriter {
+// Where a terrain server's uploads go: the shared-memory buffers below (one
+// host), or a transport the terrain node supplies (DDS samples, across
+// hosts). Write() puts `patch` into slot `slot` as of step `uploaded_step`;
+// WriteStats() reports the server's statistics when they change.
+class PatchSink {
+ public:
+  virtual ~PatchSink() = default;
+  virtual void Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,
+                     std::uint64_t uploaded_step) = 0;
+  virtual void WriteStats(const ServerStats& stats) = 0;
+};
+
+class PatchBufferWriter : public PatchSink {
  public:
   // Creates the segment. Throws std::invalid_argument for a bad name or size,
   // std::runtime_error if shm_open/ftruncate/mmap fail (with errno text).
   PatchBufferWriter(std::string name, std::uint32_t slot_count, std::uint32_t slot_floats);
-  ~PatchBufferWriter();
+  ~PatchBufferWriter() override;
   PatchBufferWriter(const PatchBufferWriter&) = delete;
   PatchBufferWriter& operator=(const PatchBufferWriter&) = delete;
 
   // Writes patch into slot under the slot's sequence lock. Throws
   // std::invalid_argument if slot >= slot_count or the patch does not fit.
   void Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,
-             std::uint64_t uploaded_step);
+             std::uint64_t uploaded_step) override;
   void Clear(std::uint32_t slot);
-  void WriteStats(const ServerStats& stats);
+  void WriteStats(const ServerStats& stats) override;
 
   std::uint32_t slot_count() const { return slot_count_; }
   std::uint32_t slot_floats() const { return slot_floats_; }

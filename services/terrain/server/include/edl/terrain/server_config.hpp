@@ -3,7 +3,7 @@
 // buffers), so both always agree on defaults.
 //
 //   terrain.server:            (optional; absent = no terrain server)
-//     transport: shm           shared memory on this host (dds: not implemented yet)
+//     transport: shm           shared memory on this host, or dds (TerrainPatch samples, across hosts)
 //     oracle: true             false = no look-ahead (footprint of now only)
 //     horizon_s, samples, latency_s, budget_px_per_step, tile_size,
 //     backup_size, backup_hold_s, tile_slots, max_tiles_per_footprint,

@@ -1,9 +1,10 @@
 // The instrument terrain server: each step it runs the Oracle for every
 // instrument, lets the PatchScheduler sequence generation and upload, fills
-// the patches with a PatchGenerator and writes them into the shared-memory
-// patch buffers (patch_buffer.hpp). Pure C++ (POSIX shared memory, no DDS,
-// no logging): the terrain node calls Step() once per step before it
-// acknowledges, and logs Stats().
+// the patches with a PatchGenerator and writes them into a PatchSink: the
+// shared-memory patch buffers (patch_buffer.hpp, transport "shm"), or the
+// terrain node's DDS publisher (transport "dds"). Pure C++ (POSIX shared
+// memory, no DDS, no logging): the terrain node calls Step() once per step
+// before it acknowledges, and logs Stats().
 #pragma once
 
 #include <cstdint>
@@ -23,7 +24,7 @@ struct TerrainServerConfig {
   OracleConfig oracle;
   SchedulerConfig scheduler;
   bool use_oracle{true};      // false: no look-ahead (each footprint is asked for when first needed)
-  std::string transport{"shm"};
+  std::string transport{"shm"};  // "shm" (one host) or "dds" (the node supplies the sink)
   // Paced runs (run.rate > 0): the upload latency becomes at least the
   // measured wall time of a full budget of generation and transport, in
   // simulated time (x rate). 0 = lockstep: the configured latency only, so
@@ -33,10 +34,15 @@ struct TerrainServerConfig {
 
 class TerrainServer {
  public:
-  // Creates the buffer segment `segment`. Throws std::invalid_argument for a
-  // bad configuration, std::runtime_error if the segment cannot be created.
+  // Transport "shm": creates the buffer segment `segment`. Throws
+  // std::invalid_argument for a bad configuration (or transport "dds": that
+  // needs the other constructor), std::runtime_error if the segment cannot
+  // be created.
   TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
                 std::vector<InstrumentPointing> instruments, const std::string& segment);
+  // Any transport: uploads go to `sink` (std::invalid_argument if null).
+  TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
+                std::vector<InstrumentPointing> instruments, std::unique_ptr<PatchSink> sink);
 
   struct StepResult {
     std::size_t generated{0};
@@ -49,6 +55,8 @@ class TerrainServer {
   ServerStats Stats() const;
   const SchedulerStats& scheduler_stats() const { return scheduler_.stats(); }
   const Oracle& oracle() const { return oracle_; }
+  // Slots the server addresses: one backup per instrument, then the tiles.
+  std::uint32_t slot_count() const;
   // Patches generated per pyramid level (tiles and backups).
   const std::vector<std::uint64_t>& generated_per_level() const { return per_level_; }
 
@@ -58,7 +66,7 @@ class TerrainServer {
   std::vector<InstrumentPointing> instruments_;
   Oracle oracle_;
   PatchScheduler scheduler_;
-  PatchBufferWriter writer_;
+  std::unique_ptr<PatchSink> sink_;
   std::map<std::tuple<int, std::int64_t, std::int64_t, std::int32_t, std::int32_t>, Patch> generated_;
   std::uint64_t px_generated_{0};
   double gen_ns_per_px_{0.0};
