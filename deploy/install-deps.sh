@@ -21,6 +21,8 @@ PACKAGES=(
   libgdal-dev gdal-bin
   # multi-host tests (network namespaces), process tools used by tests
   iproute2 procps psmisc python3
+  # packet loss on a test link between namespaces (terrain_patch_netns)
+  nftables
 )
 
 missing=()

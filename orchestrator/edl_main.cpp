@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -45,7 +46,11 @@ std::string UtcStamp() {
   return buf;
 }
 
-pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& out_file) {
+// Starts exe with args, its output to out_file. With a wrapper (the words of
+// `edl run --launch SERVICE=WRAPPER`, e.g. {"ssh", "hostb"} or {"ip", "netns",
+// "exec", "nsb"}), runs WRAPPER exe args instead, found on PATH.
+pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& out_file,
+            const std::vector<std::string>& wrapper = {}) {
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -61,11 +66,16 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
       ::dup2(fileno(f), 2);
     }
     std::vector<char*> argv;
+    for (const auto& w : wrapper) argv.push_back(const_cast<char*>(w.c_str()));
     argv.push_back(const_cast<char*>(exe.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    std::fprintf(stderr, "cannot execute %s\n", exe.c_str());
+    if (wrapper.empty()) {
+      ::execv(exe.c_str(), argv.data());
+    } else {
+      ::execvp(wrapper.front().c_str(), argv.data());
+    }
+    std::fprintf(stderr, "cannot execute %s\n", wrapper.empty() ? exe.c_str() : wrapper.front().c_str());
     ::_exit(127);
   }
   return pid;
@@ -115,12 +125,45 @@ struct RunArgs {
   bool single_process{false};
   int domain{-1};
   std::vector<std::string> overrides;
+  std::vector<std::string> launch;  // SERVICE=WRAPPER
 };
+
+// `--launch SERVICE=WRAPPER` entries, checked: a stepped service's name and a
+// non-empty wrapper, split at spaces. Throws std::invalid_argument naming the
+// entry.
+std::map<std::string, std::vector<std::string>> ParseLaunch(const std::vector<std::string>& entries) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const std::string& e : entries) {
+    const auto eq = e.find('=');
+    const std::string name = e.substr(0, eq);
+    bool known = false;
+    for (edl::Service s : edl::kSteppedServices) known = known || edl::ServiceName(s) == name;
+    if (eq == std::string::npos || !known) {
+      throw std::invalid_argument("--launch '" + e +
+                                  "': expected SERVICE=WRAPPER with SERVICE one of dynamics, environment, terrain, "
+                                  "instruments, statemachine");
+    }
+    std::vector<std::string> words;
+    std::istringstream in(e.substr(eq + 1));
+    for (std::string w; in >> w;) words.push_back(w);
+    if (words.empty()) throw std::invalid_argument("--launch '" + e + "': the wrapper command is empty");
+    if (!out.emplace(name, words).second) throw std::invalid_argument("--launch: " + name + " given twice");
+  }
+  return out;
+}
 
 int RunScenario(const RunArgs& a) {
   // 1. Validate everything before anything starts.
   edl::config::Document doc;
   edl::orch::RunParams params;
+  std::map<std::string, std::vector<std::string>> launch;
+  try {
+    launch = ParseLaunch(a.launch);
+    if (!launch.empty() && a.single_process) throw std::invalid_argument("--launch needs separate processes, not --single-process");
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "edl: " << e.what() << "\n";
+    return 2;
+  }
   try {
     doc = edl::config::LoadFile(a.scenario);
     edl::config::ApplyOverrides(doc, a.overrides);
@@ -234,7 +277,9 @@ int RunScenario(const RunArgs& a) {
       args.push_back((out / "logs" / (name + ".log")).string());
       args.push_back("--out");
       args.push_back(out.string());
-      children[Spawn((bin / ("edl-" + name)).string(), args, (out / "logs" / (name + ".out")).string())] = name;
+      const auto w = launch.find(name);
+      children[Spawn((bin / ("edl-" + name)).string(), args, (out / "logs" / (name + ".out")).string(),
+                     w == launch.end() ? std::vector<std::string>{} : w->second)] = name;
     }
     std::vector<std::string> oargs = {"--domain", std::to_string(lease->id()), "--run-id", run_id,
                                       "--out", out.string(), "--scenario", (out / "scenario.yaml").string(),
@@ -306,6 +351,9 @@ int main(int argc, char** argv) {
   run->add_flag("--single-process", ra.single_process, "host every node on threads of this process");
   run->add_option("--domain", ra.domain, "DDS domain id (default: a free one)")->check(CLI::Range(0, 232));
   run->add_option("--set", ra.overrides, "override a scenario value: key.path=value (repeatable)");
+  run->add_option("--launch", ra.launch,
+                  "start a service through a wrapper command, SERVICE=WRAPPER (repeatable), e.g. "
+                  "'instruments=ssh hostb' or 'instruments=ip netns exec nsb'; see orchestrator/README.md");
   std::string vscenario;
   std::vector<std::string> voverrides;
   auto* validate = app.add_subcommand("validate", "check a scenario without running it");

@@ -5,6 +5,10 @@ set(EDL_TEST_ENV "EDL_BIN=${CMAKE_BINARY_DIR}/bin;EDL_SOURCE=${CMAKE_SOURCE_DIR}
 add_executable(edl_test_visualiser_probe visualiser_probe.cpp)
 edl_target_defaults(edl_test_visualiser_probe)
 target_link_libraries(edl_test_visualiser_probe PRIVATE edl_common)
+# Terrain patches as large DDS samples between two hosts (terrain_patch_netns).
+add_executable(edl_test_patch_link patch_link.cpp)
+edl_target_defaults(edl_test_patch_link)
+target_link_libraries(edl_test_patch_link PRIVATE edl_common edl_terrain_synth)
 
 foreach(t e2e_pathfinder isolation bad_scenario visualiser checkcases statemachine_pathfinder)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
@@ -28,3 +32,7 @@ foreach(t terrain_server terrain_pointing_jump terrain_boresight_body)
 endforeach()
 add_test(NAME terrain_server_dds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_server.sh dds)
 set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 900)
+# Terrain patches across two hosts (network namespaces, a veth pair, a
+# multicast route; root): bit-exact, on a clean link and with datagram loss.
+add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_patch_netns.sh)
+set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)

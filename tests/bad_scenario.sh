@@ -66,3 +66,14 @@ check bad_command_target "s/target: heatshield}/target: heatshld}/" \
 check bad_aero_model "s/model: backshell}/model: backshel}/" \
   "state 'heatshield_separated': switch_model entry_vehicle.aero: body 'entry_vehicle' has no aerodynamics model 'backshel' \\(default, backshell\\)" \
   pathfinder_sequence.yaml
+# A bad --launch (an unknown service, an empty wrapper, with --single-process)
+# is one clear error, exit 2, before any output folder exists.
+for bad in "--launch navigation=ssh" "--launch instruments=" "--launch instruments=ssh --single-process"; do
+  rc=0
+  # shellcheck disable=SC2086
+  "$BIN/edl" run scenarios/pathfinder.yaml --out "$WORK/launch_out" $bad > "$WORK/launch.log" 2>&1 || rc=$?
+  [[ $rc == 2 ]] || { cat "$WORK/launch.log"; fail "'$bad': exit code $rc, expected 2"; }
+  grep -q "edl: --launch" "$WORK/launch.log" || { cat "$WORK/launch.log"; fail "'$bad': no error naming --launch"; }
+  [[ ! -e "$WORK/launch_out" ]] || fail "'$bad': an output folder was created"
+done
+pass "bad --launch entries: exit 2 naming --launch, no output folder"

@@ -19,8 +19,9 @@
     default transports (shared memory plus UDP on every interface) multicast
     discovery out of every network interface of the host, which a run on one
     host must not do; and on these machines loopback UDP measured faster than
-    shared memory for our small samples (docs/performance.md). A multi-host
-    profile names the lab interface instead.
+    shared memory for our small samples (docs/performance.md). Across hosts,
+    EDL_DDS_INTERFACE=<address> makes the participant use UDPv4 on that lab
+    interface instead (common/src/dds.cpp; docs/topics.md).
   * Terrain patches (transport dds): large samples (66-264 KB, fragmented
     into UDP datagrams), RELIABLE, VOLATILE, KEEP_LAST 256 (the terrain node
     refuses a step with more uploads than that: in lockstep a step's patches

@@ -1,7 +1,9 @@
 #include "edl/dds.hpp"
 #include "edl/sys.hpp"
 
+#include <arpa/inet.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -77,6 +79,21 @@ Participant::Participant(int domain_id, const std::string& name) : domain_id_(do
     throw DdsError("QoS profile edl_participant missing from " + QosProfilePath());
   }
   qos.name(name);
+  // EDL_DDS_INTERFACE: the IPv4 address of this host's lab interface. The
+  // participant then uses UDPv4 on that interface only (discovery included,
+  // multicast out of it) instead of loopback: the profile for services on
+  // several hosts (docs/topics.md, "Across hosts").
+  if (const char* itf = std::getenv("EDL_DDS_INTERFACE"); itf != nullptr && *itf != '\0') {
+    in_addr a{};
+    if (::inet_pton(AF_INET, itf, &a) != 1) {
+      throw DdsError(std::string("EDL_DDS_INTERFACE=") + itf + ": not an IPv4 address (the lab interface's address, e.g. 10.0.0.2)");
+    }
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.emplace_back(itf);
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(udp);
+    qos.transport().use_builtin_transports = false;
+  }
   fdds::StatusMask mask = fdds::StatusMask::none();
   participant_ = factory->create_participant(domain_id, qos, &listener_, mask);
   if (participant_ == nullptr) {
