@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include "edl/config.hpp"
 #include "edl/domain.hpp"
 #include "edl/sys.hpp"
+#include "edl/terrain/patch_buffer.hpp"
 #include "edl/topics.hpp"
 #include "environment_node.hpp"
 #include "instruments_node.hpp"
@@ -79,6 +81,14 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
     ::_exit(127);
   }
   return pid;
+}
+
+// The terrain server's shared-memory patch segment of the run: its writer
+// unlinks it when it exits normally; a terrain service that was killed cannot,
+// so the supervisor removes it once every process of the run has ended.
+void RemoveRunSegments(const std::string& run_id) {
+  const std::string seg = edl::terrain::PatchSegmentName(run_id);
+  if (::shm_unlink(seg.c_str()) == 0) std::cerr << "edl: removed the stale shared-memory segment " << seg << "\n";
 }
 
 std::string DescribeExit(int status) {
@@ -260,6 +270,7 @@ int RunScenario(const RunArgs& a) {
     watcher.join();
     for (auto& n : nodes) n->RequestStop();
     for (auto& t : threads) t.join();
+    RemoveRunSegments(run_id);
     return PrintSummary(out);
   }
 
@@ -334,6 +345,7 @@ int RunScenario(const RunArgs& a) {
   }
   while (::waitpid(-1, nullptr, WNOHANG) > 0) {
   }
+  RemoveRunSegments(run_id);
   return PrintSummary(out);
 }
 

@@ -19,6 +19,9 @@ foreach(s dynamics environment terrain instruments statemachine)
   add_test(NAME kill_${s} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh ${s})
   set_tests_properties(kill_${s} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 endforeach()
+# The terrain killed while its server owns the patch segment: the segment does not outlive the run.
+add_test(NAME kill_terrain_server COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh terrain scenarios/pathfinder_terrain.yaml)
+set_tests_properties(kill_terrain_server PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 # A non-finite state (overflowing thrust) ends the run with one error naming body and step, in six processes and in one.
 add_test(NAME nonfinite_state COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh)
 add_test(NAME nonfinite_state_single COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh single)

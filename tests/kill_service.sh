@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
 # Killing one service mid-run ends the run within 2 s with status error naming
 # the lost service, a non-zero exit, and the telemetry of every completed step
-# kept on disk.
+# kept on disk. With a second argument, that scenario instead of
+# pathfinder.yaml (pathfinder_terrain.yaml: the terrain server's shared-memory
+# segment, which a killed terrain cannot remove, is gone after the run).
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
 victim="${1:-terrain}"
-"$BIN/edl" run scenarios/pathfinder.yaml --rate 20 --out "$WORK/k" > "$WORK/k.txt" 2>&1 &
+scenario="${2:-scenarios/pathfinder.yaml}"
+name=$(sed -n 's/^name: *\([A-Za-z0-9_]*\).*/\1/p' "$scenario")
+"$BIN/edl" run "$scenario" --rate 20 --out "$WORK/k" > "$WORK/k.txt" 2>&1 &
 pe=$!
 # Wait until the run is stepping (telemetry rows appear), then kill.
 for i in $(seq 1 200); do
   [[ -f "$WORK/k/telemetry/entry_vehicle.csv" ]] && (( $(wc -l < "$WORK/k/telemetry/entry_vehicle.csv") > 100 )) && break
   sleep 0.1
 done
-victim_pid=$(pgrep -f "edl-$victim --domain .* --run-id pathfinder-.*-$pe" | head -1 || true)
+victim_pid=$(pgrep -f "edl-$victim --domain .* --run-id $name-.*-$pe" | head -1 || true)
 [[ -n "$victim_pid" ]] || { kill $pe; fail "could not find edl-$victim of run $pe"; }
 t0=$(date +%s.%N)
 kill -9 "$victim_pid"
@@ -31,5 +35,8 @@ steps=$(json "$S" "j['steps']")
 [[ $rows == $steps && $rows -gt 100 ]] || fail "telemetry rows $rows vs completed steps $steps"
 # No process of this run is left behind.
 sleep 0.5
-pgrep -f "run-id pathfinder-.*-$pe" && fail "processes of the run are still alive"
+pgrep -f "run-id $name-.*-$pe" && fail "processes of the run are still alive"
+run_id=$(sed -n 's/^edl: run \([^ ]*\) on DDS domain.*/\1/p' "$WORK/k.txt")
+[[ -n "$run_id" ]] || fail "no run id in the output"
+[[ ! -e "/dev/shm/edl-terrain-$run_id" ]] || fail "the run left its shared-memory segment /dev/shm/edl-terrain-$run_id"
 pass "killed $victim: error named it, $rows completed steps on disk, exit code $rc"
