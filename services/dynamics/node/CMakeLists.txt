@@ -1,7 +1,10 @@
-add_library(edl_dynamics_node STATIC dynamics_node.cpp)
+add_library(edl_dynamics_node STATIC dynamics_node.cpp flight_dynamics.cpp)
 edl_target_defaults(edl_dynamics_node)
 target_include_directories(edl_dynamics_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(edl_dynamics_node PUBLIC edl_common edl_rigidbody edl_aero_config edl_pointmass)
 # Scenario parsing and initial states of the node (no DDS traffic).
 edl_add_test(edl_dynamics_config_test SOURCES test/dynamics_config_test.cpp LIBS edl_dynamics_node)
 target_compile_definitions(edl_dynamics_config_test PRIVATE EDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# FlightDynamics (the node's per-step physics, no DDS) against physics.
+edl_add_test(edl_flight_dynamics_test SOURCES test/flight_dynamics_test.cpp LIBS edl_dynamics_node)
+target_compile_definitions(edl_flight_dynamics_test PRIVATE EDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

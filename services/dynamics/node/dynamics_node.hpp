@@ -16,75 +16,24 @@
 #include <string>
 #include <vector>
 
-#include "edl/aero/aero.hpp"
-#include "edl/aero/models.hpp"
-#include "edl/dyn/local_atmosphere.hpp"
-#include "edl/dyn/vehicle.hpp"
 #include "edl/node.hpp"
 #include "edl/scenario.hpp"
 #include "edl_idl/body.h"
 #include "edl_idl/bodyPubSubTypes.h"
 #include "edl_idl/environment.h"
 #include "edl_idl/environmentPubSubTypes.h"
+#include "flight_dynamics.hpp"
 
 namespace edl::dyn {
 
-// Initial state of a free (root) body, in one of two forms.
-struct InitialState {
-  enum class Form { kEntry, kGeodetic };
-  Form form{Form::kEntry};
-  // kEntry: inertial entry-interface description (N and P coincide at t = 0).
-  double radius{0};       // [m] from the planet centre
-  double lat{0}, lon{0};  // [rad] areocentric (kEntry) or geodetic (kGeodetic), planet-fixed
-  double speed{0};        // [m/s] inertial
-  double fpa{0};          // [rad] inertial flight-path angle
-  double azimuth{0};      // [rad] inertial azimuth, clockwise from north
-  // kGeodetic: height and planet-relative velocity in local NED.
-  double alt{0};                 // [m]
-  Vec3 v_ned{Vec3::Zero()};      // [m/s]
-  // Attitude: 3-2-1 Euler angles from local NED, or the body x axis along the
-  // air-relative velocity ("wind") with zero bank.
-  enum class Attitude { kEuler, kWind };
-  Attitude attitude{Attitude::kEuler};
-  Vec3 euler{Vec3::Zero()};      // [rad] yaw, pitch, roll
-  Vec3 w_B{Vec3::Zero()};        // [rad/s] inertial angular velocity, body axes
-};
+// The configuration types, ParseDynamicsConfig, BuildVehicle, MethodByName
+// and the DDS-free per-step physics (FlightDynamics): flight_dynamics.hpp.
 
-struct ParachuteSpec {
-  std::string name;
-  aero::ParachuteConfig config;  // ref.mrp_B = attach point in the carrying body's frame
-};
-
-struct NamedAero {
-  std::string name;
-  std::shared_ptr<const aero::AeroModel> model;
-};
-
-struct BodyConfig {
-  std::uint32_t id{0};
-  std::string name;
-  BodyDefinition definition;
-  std::vector<NamedAero> aero;           // [0] is active at the start; empty = no aerodynamics
-  std::vector<ParachuteSpec> parachutes;
-  SeparationImpulse separation;          // applied when a separate command names this body
-  std::optional<InitialState> initial;   // roots only
-};
-
-struct DynamicsConfig {
-  PlanetParams planet;
-  IntegratorConfig integrator;
-  std::vector<BodyConfig> bodies;  // in body id order (ids 1..n)
-  // Thrusters by `group` (a throttle command may name a thruster or a group).
-  std::map<std::string, std::vector<std::string>> thruster_groups;
-};
-
-// Parses `vehicle` (and reads `planet`, `atmosphere`). Throws config::ConfigError.
-DynamicsConfig ParseDynamicsConfig(const config::Node& root);
-// The vehicle of a configuration, with the initial states set.
-Vehicle BuildVehicle(const DynamicsConfig& config);
-// Integrator method by its scenario name (rk4, rk8, cvode_adams, cvode_bdf,
-// arkode_erk); nullopt if unknown.
-std::optional<IntegratorConfig::Method> MethodByName(const std::string& name);
+// The fields of an atmosphere sample the dynamics reads.
+AtmosphereInput AtmosphereInputOf(const msg::AtmosphereSample& a);
+// The dynamics' part of a command; throws std::runtime_error for a kind the
+// dynamics does not execute.
+DynamicsCommand DynamicsCommandOf(const msg::Command& c);
 
 // BodyState(0) of every body, in body id order: what the dynamics node starts
 // from, and what the orchestrator puts in Tick(0).
@@ -109,15 +58,9 @@ class DynamicsNode : public ServiceNode {
   }
 
  private:
-  struct BodyRuntime {
-    std::size_t active_aero{0};
-    std::vector<double> deploy_time;  // [s] per parachute, NaN = stowed
-  };
   void ExecuteCommand(const msg::Command& c, std::uint64_t k, SimTimeNs t);
 
-  DynamicsConfig config_;
-  std::unique_ptr<Vehicle> vehicle_;
-  std::vector<BodyRuntime> runtime_;  // by body index (id - 1)
+  std::unique_ptr<FlightDynamics> flight_;
   dyn::Effort effort_{};
   std::unique_ptr<dds::Writer<msg::BodyState, msg::BodyStatePubSubType>> state_writer_;
   std::unique_ptr<dds::Writer<msg::BodyLoads, msg::BodyLoadsPubSubType>> loads_writer_;

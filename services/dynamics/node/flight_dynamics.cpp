@@ -1,0 +1,374 @@
+#include "flight_dynamics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace edl::dyn {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Everything the loads of one free composite need during a step.
+struct CompositeContext {
+  const PlanetParams* planet{nullptr};
+  LocalAtmosphere atmosphere;
+  double pressure{0}, temperature{0}, gamma{1.4}, gas_constant{287.05};
+  bool have_atmosphere{false};
+  Dof dof{Dof::k6};
+  const aero::AeroModel* aero{nullptr};  // the root's active model (may be null)
+  struct Chute {
+    const aero::Parachute* model;
+    double deploy_time;
+    Pose pose;       // carrier's frame in the root's frame
+    Vec3 attach_R;   // [m] attach point in the root's frame
+  };
+  std::vector<Chute> chutes;
+};
+
+struct LoadsResult {
+  Wrench wrench;
+  Vec3 f_aero_N{Vec3::Zero()};
+  double cd{0}, qbar{0}, mach{0}, v_air{0};
+};
+
+double AltitudeOf(const PlanetParams& planet, const Vec3& p_N) {
+  if (planet.shape == PlanetParams::Shape::kSphere) return p_N.norm() - planet.reference_radius;
+  return ToGeodetic(ShapeOf(planet), p_N).alt;  // rotation about z leaves height unchanged
+}
+
+// Model output in the carrier frame C -> root frame R about the root's
+// reference point.
+void AddInRootFrame(const aero::AeroOutput& o, const Pose& pose, Vec3& f_R, Vec3& m_R) {
+  const Vec3 f = pose.q_PC * o.f_B;
+  f_R += f;
+  m_R += pose.q_PC * o.m_B + pose.p_PC_P.cross(f);
+}
+
+LoadsResult EvaluateLoads(const CompositeContext& c, const RigidState& s, double t) {
+  LoadsResult r;
+  if (!c.have_atmosphere) return r;
+  const Vec3 w_N(0.0, 0.0, c.planet->rotation_rate);
+  const Vec3 v_air_N = s.v_NB_N - w_N.cross(s.p_NB_N) - c.atmosphere.wind_N;
+  const double alt = AltitudeOf(*c.planet, s.p_NB_N);
+  aero::FlowInput in;
+  in.density = c.atmosphere.DensityAt(alt);
+  in.speed_of_sound = c.atmosphere.SpeedOfSoundAt(alt);
+  in.temperature = c.temperature;
+  in.pressure = c.pressure;
+  in.gamma = c.gamma;
+  in.gas_constant = c.gas_constant;
+  in.t = t;
+  const double speed = v_air_N.norm();
+  r.v_air = speed;
+  r.qbar = 0.5 * in.density * speed * speed;
+  r.mach = speed / in.speed_of_sound;
+  if (speed <= 0.0) return r;
+  Vec3 f_R = Vec3::Zero(), m_R = Vec3::Zero();
+  const Pose identity{};
+  if (c.dof == Dof::k6) {
+    in.v_air_B = s.q_NB.conjugate() * v_air_N;
+    in.w_B = s.w_NB_B - s.q_NB.conjugate() * w_N;
+    if (c.aero) {
+      const aero::AeroOutput o = c.aero->Evaluate(in);
+      AddInRootFrame(o, identity, f_R, m_R);
+      r.cd = o.cd;
+    }
+    for (const auto& ch : c.chutes) {
+      aero::FlowInput ci = in;
+      // The canopy trails along the air-relative velocity of its attach
+      // point, v_air + w x r_attach: a swinging vehicle drags its riser
+      // sideways, and the canopy's pull damps the swing.
+      ci.v_air_B = ch.pose.q_PC.conjugate() * (in.v_air_B + in.w_B.cross(ch.attach_R));
+      ci.w_B = ch.pose.q_PC.conjugate() * in.w_B;
+      AddInRootFrame(ch.model->Evaluate(ci, ch.deploy_time), ch.pose, f_R, m_R);
+    }
+    r.wrench.f_B = f_R;
+    r.wrench.m_B = m_R;
+    r.f_aero_N = s.q_NB * f_R;
+  } else {
+    // 3-DOF: every model at zero incidence; only the drag (along -v_air) acts.
+    in.v_air_B = Vec3(speed, 0.0, 0.0);
+    in.w_B = Vec3::Zero();
+    double drag = 0.0;
+    if (c.aero) {
+      const aero::AeroOutput o = c.aero->Evaluate(in);
+      drag += -o.f_B.x();
+      r.cd = o.cd;
+    }
+    for (const auto& ch : c.chutes) drag += -ch.model->Evaluate(in, ch.deploy_time).f_B.x();
+    r.wrench.f_N = -drag * v_air_N / speed;
+    r.f_aero_N = r.wrench.f_N;
+  }
+  return r;
+}
+
+}  // namespace
+
+// The contexts of the current step (held between Loads and Advance: the load
+// functions point into them) and the parachute models, built once.
+struct FlightDynamics::StepContexts {
+  std::vector<std::vector<std::unique_ptr<aero::Parachute>>> chute_models;  // by body index, parachute
+  std::map<std::uint32_t, CompositeContext> contexts;                        // by free root id
+  bool valid{false};
+};
+
+FlightDynamics::FlightDynamics(DynamicsConfig config)
+    : config_(std::move(config)),
+      vehicle_(std::make_unique<Vehicle>(BuildVehicle(config_))),
+      contexts_(std::make_unique<StepContexts>()) {
+  runtime_.resize(config_.bodies.size());
+  contexts_->chute_models.resize(config_.bodies.size());
+  for (std::size_t i = 0; i < config_.bodies.size(); ++i) {
+    if (config_.bodies[i].id != i + 1) {
+      throw std::invalid_argument("FlightDynamics: body '" + config_.bodies[i].name + "' has id " +
+                                  std::to_string(config_.bodies[i].id) + ", expected " + std::to_string(i + 1));
+    }
+    runtime_[i].deploy_time.assign(config_.bodies[i].parachutes.size(), kNaN);
+    // The model is const and keeps no state: one object per parachute gives
+    // the same loads as one per step.
+    for (const auto& p : config_.bodies[i].parachutes) {
+      contexts_->chute_models[i].push_back(std::make_unique<aero::Parachute>(p.config));
+    }
+  }
+}
+
+FlightDynamics::~FlightDynamics() = default;
+
+const BodyConfig& FlightDynamics::BodyByName(const std::string& name) const {
+  for (const auto& b : config_.bodies) {
+    if (b.name == name) return b;
+  }
+  throw std::runtime_error("command for unknown body '" + name + "'");
+}
+
+double FlightDynamics::DeployTime(const std::string& parachute) const {
+  for (std::size_t i = 0; i < config_.bodies.size(); ++i) {
+    const auto& chutes = config_.bodies[i].parachutes;
+    for (std::size_t j = 0; j < chutes.size(); ++j) {
+      if (chutes[j].name == parachute) return runtime_[i].deploy_time[j];
+    }
+  }
+  throw std::invalid_argument("FlightDynamics::DeployTime: no parachute '" + parachute + "'");
+}
+
+const std::string& FlightDynamics::ActiveAero(std::uint32_t body_id) const {
+  static const std::string kNone = "none";
+  if (body_id < 1 || body_id > config_.bodies.size()) {
+    throw std::invalid_argument("FlightDynamics::ActiveAero: no body " + std::to_string(body_id));
+  }
+  const BodyConfig& b = config_.bodies[body_id - 1];
+  if (b.aero.empty()) return kNone;
+  return b.aero[runtime_[body_id - 1].active_aero].name;
+}
+
+CommandEvent FlightDynamics::Execute(const DynamicsCommand& c, double t) {
+  using Kind = DynamicsCommand::Kind;
+  switch (c.kind) {
+    case Kind::kDeploy: {
+      for (std::size_t i = 0; i < config_.bodies.size(); ++i) {
+        const auto& chutes = config_.bodies[i].parachutes;
+        for (std::size_t j = 0; j < chutes.size(); ++j) {
+          if (chutes[j].name != c.target) continue;
+          if (!std::isnan(runtime_[i].deploy_time[j])) {
+            throw std::runtime_error("parachute '" + c.target + "' is already deployed");
+          }
+          runtime_[i].deploy_time[j] = t;
+          vehicle_->MarkDiscontinuity();
+          return {"parachute_deploy", config_.bodies[i].name + "/" + c.target,
+                  "parachute " + c.target + " deployed on " + config_.bodies[i].name};
+        }
+      }
+      throw std::runtime_error("deploy command for unknown parachute '" + c.target + "'");
+    }
+    case Kind::kSeparate: {
+      const BodyConfig& b = BodyByName(c.target);
+      if (vehicle_->IsFree(b.id)) throw std::runtime_error("body '" + b.name + "' is already free");
+      const std::uint32_t from = vehicle_->Root(b.id);
+      vehicle_->Separate(b.id, b.separation);
+      const std::string what = b.name + " from " + config_.bodies[from - 1].name;
+      return {"separation", what, b.name + " separated from " + config_.bodies[from - 1].name};
+    }
+    case Kind::kThrottle: {
+      const auto g = config_.thruster_groups.find(c.target);
+      if (g != config_.thruster_groups.end()) {
+        for (const auto& name : g->second) vehicle_->SetThrottle(name, c.value);
+      } else {
+        vehicle_->SetThrottle(c.target, c.value);
+      }
+      return {"throttle", c.target + " " + std::to_string(c.value), {}};
+    }
+    case Kind::kSwitchModel: {
+      // Targets: "integrator" (text = method), "<body>.aero" (text = model
+      // name), "<body>.dof" (text = 3 or 6).
+      const std::string& target = c.target;
+      if (target == "integrator") {
+        const auto m = MethodByName(c.text);
+        if (!m) throw std::runtime_error("switch_model: unknown integrator '" + c.text + "'");
+        IntegratorConfig ic = vehicle_->GetIntegrator();
+        ic.method = *m;
+        if (c.value >= 1.0) {
+          if (!(c.value <= 100000.0)) throw std::runtime_error("switch_model: integrator sub-steps must be 1 to 100000");
+          ic.substeps = static_cast<int>(c.value);
+        }
+        vehicle_->SetIntegrator(ic);
+        return {"integrator", c.text, {}};
+      }
+      const auto dot = target.rfind('.');
+      if (dot == std::string::npos) throw std::runtime_error("switch_model: unknown target '" + target + "'");
+      const BodyConfig& b = BodyByName(target.substr(0, dot));
+      const std::string slot = target.substr(dot + 1);
+      if (slot == "aero") {
+        auto& rt = runtime_[b.id - 1];
+        for (std::size_t i = 0; i < b.aero.size(); ++i) {
+          if (b.aero[i].name == c.text) {
+            rt.active_aero = i;
+            vehicle_->MarkDiscontinuity();
+            return {"aero_model", b.name + " " + c.text, {}};
+          }
+        }
+        throw std::runtime_error("switch_model: body '" + b.name + "' has no aerodynamics model '" + c.text + "'");
+      }
+      if (slot == "dof") {
+        if (c.text != "3" && c.text != "6") throw std::runtime_error("switch_model: dof must be 3 or 6");
+        vehicle_->SetDof(b.id, c.text == "3" ? Dof::k3 : Dof::k6);
+        return {"dof", b.name + " " + c.text, {}};
+      }
+      throw std::runtime_error("switch_model: unknown slot '" + slot + "' of body '" + b.name + "'");
+    }
+  }
+  throw std::runtime_error("dynamics cannot execute command kind " + std::to_string(static_cast<int>(c.kind)));
+}
+
+std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereInput>& atmosphere, double ts) {
+  auto sample_of = [&](std::uint32_t id) -> const AtmosphereInput& {
+    for (const auto& s : atmosphere) {
+      if (s.body_id == id) return s;
+    }
+    throw std::runtime_error("no atmosphere sample for body " + config_.bodies[id - 1].name);
+  };
+  auto& contexts = contexts_->contexts;
+  contexts.clear();
+  contexts_->valid = false;
+  for (const std::uint32_t root : vehicle_->FreeBodyIds()) {
+    const BodyConfig& rb = config_.bodies[root - 1];
+    const AtmosphereInput& a = sample_of(root);
+    CompositeContext c;
+    c.planet = &config_.planet;
+    c.have_atmosphere = a.density > 0.0 || a.speed_of_sound > 0.0;
+    c.atmosphere.alt0 = a.alt;
+    c.atmosphere.density = a.density;
+    c.atmosphere.ddensity_dalt = a.ddensity_dalt;
+    c.atmosphere.speed_of_sound = a.speed_of_sound;
+    c.atmosphere.dspeed_of_sound_dalt = a.dspeed_of_sound_dalt;
+    c.atmosphere.wind_N = a.wind_N;
+    c.pressure = a.pressure;
+    c.temperature = a.temperature;
+    c.gamma = a.gamma;
+    c.gas_constant = a.gas_constant;
+    c.dof = vehicle_->GetDof(root);
+    const auto& rt = runtime_[root - 1];
+    if (!rb.aero.empty()) c.aero = rb.aero[rt.active_aero].model.get();
+    const RigidState rs = vehicle_->State(root);
+    for (const auto& b : config_.bodies) {
+      if (vehicle_->Root(b.id) != root) continue;
+      const RigidState bs = vehicle_->State(b.id);
+      Pose pose;
+      pose.q_PC = (rs.q_NB.conjugate() * bs.q_NB).normalized();
+      pose.p_PC_P = rs.q_NB.conjugate() * (bs.p_NB_N - rs.p_NB_N);
+      for (std::size_t j = 0; j < b.parachutes.size(); ++j) {
+        const double td = runtime_[b.id - 1].deploy_time[j];
+        if (std::isnan(td)) continue;
+        c.chutes.push_back({contexts_->chute_models[b.id - 1][j].get(), td, pose,
+                            Vec3(pose.p_PC_P + pose.q_PC * b.parachutes[j].config.ref.mrp_B)});
+      }
+    }
+    contexts.emplace(root, std::move(c));
+  }
+  // Loads of step k (at t_k) for every body.
+  std::map<std::uint32_t, LoadsResult> at_start;
+  for (const auto& [root, c] : contexts) at_start[root] = EvaluateLoads(c, vehicle_->State(root), ts);
+  std::vector<BodyLoadsOutput> out;
+  out.reserve(config_.bodies.size());
+  for (const auto& b : config_.bodies) {
+    const std::uint32_t root = vehicle_->Root(b.id);
+    const LoadsResult& lr = at_start[root];
+    const RigidState rs = vehicle_->State(root);
+    // Thrust of every body in the composite, in N.
+    Vec3 f_thrust_N = Vec3::Zero();
+    double mass_flow = 0.0;
+    for (const auto& other : config_.bodies) {
+      if (vehicle_->Root(other.id) != root) continue;
+      const ThrustOutput th = vehicle_->Thrust(other.id);
+      f_thrust_N += vehicle_->State(other.id).q_NB * th.f_B;
+      mass_flow += th.mass_flow;
+    }
+    const double m = vehicle_->CompositeMassProperties(root).mass;
+    const Vec3 a_sensed = (lr.f_aero_N + f_thrust_N) / m;
+    BodyLoadsOutput l;
+    l.body_id = b.id;
+    l.f_aero_N = lr.f_aero_N;
+    l.f_thrust_N = f_thrust_N;
+    l.a_sensed_N = a_sensed;
+    l.accel_g = a_sensed.norm() / kStandardGravity;
+    l.cd = lr.cd;
+    const Vec3 v_air_N = rs.v_NB_N - Vec3(0, 0, config_.planet.rotation_rate).cross(rs.p_NB_N) -
+                         contexts.at(root).atmosphere.wind_N;
+    l.drag_area = lr.qbar > 0.0 && v_air_N.norm() > 0.0 ? -lr.f_aero_N.dot(v_air_N.normalized()) / lr.qbar + 0.0
+                                                        : 0.0;  // + 0.0: no -0
+    l.mass_flow = mass_flow;
+    out.push_back(l);
+  }
+  contexts_->valid = true;
+  return out;
+}
+
+void FlightDynamics::Advance(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
+  const double ts = ToSeconds(t);
+  if (!contexts_->valid) {
+    throw std::runtime_error("dynamics step " + std::to_string(k) + ": Advance without Loads for this step");
+  }
+  contexts_->valid = false;  // commands between steps change the composites
+  std::map<std::uint32_t, LoadFunction> loads;
+  for (const auto& [root, c] : contexts_->contexts) {
+    const CompositeContext* ctx = &c;
+    loads.emplace(root, [ctx](const RigidState& s, double tau) { return EvaluateLoads(*ctx, s, tau).wrench; });
+  }
+  // A solver failure or a non-finite state (the vehicle checks the integrated
+  // vector) ends the run with one error naming the step.
+  try {
+    vehicle_->Step(ts, ToSeconds(dt), loads);
+  } catch (const std::exception& e) {
+    // A solver failure does not say which body caused it: name the free
+    // bodies integrated together (one composite: exactly the culprit).
+    std::string what = e.what();
+    if (what.find("of body") == std::string::npos) {
+      std::string names;
+      for (const std::uint32_t id : vehicle_->FreeBodyIds()) {
+        names += (names.empty() ? "" : ", ") + std::to_string(id) + " '" + config_.bodies[id - 1].name + "'";
+      }
+      what += " (free bodies integrated: " + names + ")";
+    }
+    throw std::runtime_error("dynamics step " + std::to_string(k) + " (t = " + std::to_string(ts) + " s to " +
+                             std::to_string(ToSeconds(t + dt)) + " s): " + what);
+  }
+  // Every body's full state must be finite (position, velocity, attitude,
+  // rates), checked before anything is derived from it.
+  for (const auto& b : config_.bodies) {
+    const RigidState st = vehicle_->State(b.id);
+    if (!st.p_NB_N.allFinite() || !st.v_NB_N.allFinite() || !st.q_NB.coeffs().allFinite() ||
+        !st.w_NB_B.allFinite()) {
+      throw std::runtime_error("dynamics step " + std::to_string(k) + " (t = " + std::to_string(ts) +
+                               " s): state of body " + std::to_string(b.id) + " '" + b.name + "' is not finite");
+    }
+  }
+}
+
+std::vector<BodyLoadsOutput> FlightDynamics::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt,
+                                                  const std::vector<AtmosphereInput>& atmosphere) {
+  std::vector<BodyLoadsOutput> out = Loads(atmosphere, ToSeconds(t));
+  Advance(k, t, dt);
+  return out;
+}
+
+}  // namespace edl::dyn

@@ -1,0 +1,190 @@
+// The per-step physics of the dynamics service, without DDS: the vehicle
+// (edl_rigidbody), the per-body runtime (active aerodynamics model, parachute
+// deploy times), the execution of commands (deploy, separate, throttle,
+// switch_model) and the step: from the atmosphere sample of every body at t_k
+// (value and altitude gradient, as the environment publishes it) to the
+// loads at t_k and the vehicle at t_k + dt.
+//
+// The dynamics node (dynamics_node.hpp) is thin DDS glue over this class; the
+// in-process benchmark (bench/pathfinder_bench.cpp) flies the same code.
+//
+// Loads: aerodynamics of the root's active model and of every deployed
+// parachute of the composite (edl_aero; Drake-style const evaluation), the
+// density and speed of sound followed across the sub-steps by the first-order
+// fit of edl/dyn/local_atmosphere.hpp (DESIGN.md, "Time"); gravity and thrust
+// inside edl::dyn::Vehicle. Scenario keys: services/dynamics/README.md.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "edl/aero/aero.hpp"
+#include "edl/aero/models.hpp"
+#include "edl/dyn/local_atmosphere.hpp"
+#include "edl/dyn/vehicle.hpp"
+#include "edl/scenario.hpp"
+#include "edl/time.hpp"
+
+namespace edl::dyn {
+
+// Initial state of a free (root) body, in one of two forms.
+struct InitialState {
+  enum class Form { kEntry, kGeodetic };
+  Form form{Form::kEntry};
+  // kEntry: inertial entry-interface description (N and P coincide at t = 0).
+  double radius{0};       // [m] from the planet centre
+  double lat{0}, lon{0};  // [rad] areocentric (kEntry) or geodetic (kGeodetic), planet-fixed
+  double speed{0};        // [m/s] inertial
+  double fpa{0};          // [rad] inertial flight-path angle
+  double azimuth{0};      // [rad] inertial azimuth, clockwise from north
+  // kGeodetic: height and planet-relative velocity in local NED.
+  double alt{0};                 // [m]
+  Vec3 v_ned{Vec3::Zero()};      // [m/s]
+  // Attitude: 3-2-1 Euler angles from local NED, or the body x axis along the
+  // air-relative velocity ("wind") with zero bank.
+  enum class Attitude { kEuler, kWind };
+  Attitude attitude{Attitude::kEuler};
+  Vec3 euler{Vec3::Zero()};      // [rad] yaw, pitch, roll
+  Vec3 w_B{Vec3::Zero()};        // [rad/s] inertial angular velocity, body axes
+};
+
+struct ParachuteSpec {
+  std::string name;
+  aero::ParachuteConfig config;  // ref.mrp_B = attach point in the carrying body's frame
+};
+
+struct NamedAero {
+  std::string name;
+  std::shared_ptr<const aero::AeroModel> model;
+};
+
+struct BodyConfig {
+  std::uint32_t id{0};
+  std::string name;
+  BodyDefinition definition;
+  std::vector<NamedAero> aero;           // [0] is active at the start; empty = no aerodynamics
+  std::vector<ParachuteSpec> parachutes;
+  SeparationImpulse separation;          // applied when a separate command names this body
+  std::optional<InitialState> initial;   // roots only
+};
+
+struct DynamicsConfig {
+  PlanetParams planet;
+  IntegratorConfig integrator;
+  std::vector<BodyConfig> bodies;  // in body id order (ids 1..n)
+  // Thrusters by `group` (a throttle command may name a thruster or a group).
+  std::map<std::string, std::vector<std::string>> thruster_groups;
+};
+
+// Parses `vehicle` (and reads `planet`, `atmosphere`). Throws config::ConfigError.
+DynamicsConfig ParseDynamicsConfig(const config::Node& root);
+// The vehicle of a configuration, with the initial states set.
+Vehicle BuildVehicle(const DynamicsConfig& config);
+// Integrator method by its scenario name (rk4, rk8, cvode_adams, cvode_bdf,
+// arkode_erk); nullopt if unknown.
+std::optional<IntegratorConfig::Method> MethodByName(const std::string& name);
+
+// The atmosphere at one body at t_k: the fields of msg::AtmosphereSample the
+// dynamics reads (SI; wind_N is the wind relative to the rotating planet, in N).
+struct AtmosphereInput {
+  std::uint32_t body_id{0};
+  double alt{0};                   // [m] altitude the sample was taken at
+  double density{0};               // [kg/m^3]
+  double ddensity_dalt{0};         // [kg/m^4]
+  double speed_of_sound{0};        // [m/s]
+  double dspeed_of_sound_dalt{0};  // [1/s]
+  Vec3 wind_N{Vec3::Zero()};       // [m/s]
+  double pressure{0};              // [Pa]
+  double temperature{0};           // [K]
+  double gamma{1.4};
+  double gas_constant{287.05};     // [J/(kg K)]
+};
+
+// What the node publishes as BodyLoads(k) of one body: the loads on its free
+// composite at t_k.
+struct BodyLoadsOutput {
+  std::uint32_t body_id{0};
+  Vec3 f_aero_N{Vec3::Zero()};    // [N] aerodynamics (body and parachutes) on the composite
+  Vec3 f_thrust_N{Vec3::Zero()};  // [N] thrust of every body of the composite
+  Vec3 a_sensed_N{Vec3::Zero()};  // [m/s^2] (aero + thrust) / composite mass
+  double accel_g{0};              // |a_sensed| / standard gravity
+  double cd{0};                   // drag coefficient of the root's active model
+  double drag_area{0};            // [m^2] drag / qbar (0 without air)
+  double mass_flow{0};            // [kg/s] propellant use of the composite
+};
+
+// A command effective at a step boundary (the dynamics' part of msg::Command).
+struct DynamicsCommand {
+  enum class Kind { kDeploy, kSeparate, kThrottle, kSwitchModel };
+  Kind kind{Kind::kDeploy};
+  std::string target;  // parachute, body, thruster or group, "integrator", "<body>.aero", "<body>.dof"
+  double value{0};     // throttle; integrator sub-steps (>= 1) for switch_model integrator
+  std::string text;    // switch_model: method, model name, "3"/"6"
+};
+
+// The timeline event a command gives (the node publishes it).
+struct CommandEvent {
+  std::string kind;    // "parachute_deploy", "separation", "throttle", "integrator", "aero_model", "dof"
+  std::string detail;
+  std::string log;     // a line for the service log; empty = none
+};
+
+class FlightDynamics {
+ public:
+  // Builds the vehicle with its initial states (BuildVehicle). Throws
+  // std::invalid_argument for a configuration the vehicle refuses.
+  explicit FlightDynamics(DynamicsConfig config);
+  ~FlightDynamics();
+  // Not movable: the load functions of a step point into the object.
+  FlightDynamics(const FlightDynamics&) = delete;
+  FlightDynamics& operator=(const FlightDynamics&) = delete;
+
+  // Executes one command at time t [s] (a step boundary). Throws
+  // std::runtime_error naming the command for an unknown target, a second
+  // deploy of a parachute, a separation of a free body, a bad value.
+  CommandEvent Execute(const DynamicsCommand& c, double t);
+
+  // Loads of step k at t_k = t for every body, in body id order. `atmosphere`
+  // holds one sample per free body at least (by body_id; others are ignored);
+  // the contexts kept for Advance. Throws std::runtime_error if a free body
+  // has no sample.
+  std::vector<BodyLoadsOutput> Loads(const std::vector<AtmosphereInput>& atmosphere, double t);
+
+  // Advances the vehicle from t to t + dt under the loads of the last Loads()
+  // call. `k` only names the step in errors: a solver failure or a
+  // non-finite state throws std::runtime_error "dynamics step k (t = ...)".
+  void Advance(std::uint64_t k, SimTimeNs t, SimTimeNs dt);
+
+  // Loads() then Advance().
+  std::vector<BodyLoadsOutput> Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt,
+                                    const std::vector<AtmosphereInput>& atmosphere);
+
+  const DynamicsConfig& config() const { return config_; }
+  const Vehicle& vehicle() const { return *vehicle_; }
+  // Effort of the last Advance (all free bodies together).
+  Effort LastEffort() const { return vehicle_->LastEffort(); }
+  // Deploy time [s] of a parachute by name, NaN while stowed; throws
+  // std::invalid_argument for an unknown name.
+  double DeployTime(const std::string& parachute) const;
+  // Name of the active aerodynamics model of a body ("default" at the start).
+  const std::string& ActiveAero(std::uint32_t body_id) const;
+
+ private:
+  struct BodyRuntime {
+    std::size_t active_aero{0};
+    std::vector<double> deploy_time;  // [s] per parachute, NaN = stowed
+  };
+  struct StepContexts;
+  const BodyConfig& BodyByName(const std::string& name) const;
+
+  DynamicsConfig config_;
+  std::unique_ptr<Vehicle> vehicle_;
+  std::vector<BodyRuntime> runtime_;  // by body index (id - 1)
+  std::unique_ptr<StepContexts> contexts_;
+};
+
+}  // namespace edl::dyn
