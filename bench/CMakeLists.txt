@@ -7,6 +7,11 @@ target_link_libraries(edl_bench_dds_roundtrip PRIVATE edl_common)
 add_executable(edl_bench_dynamics dynamics_bench.cpp)
 edl_target_defaults(edl_bench_dynamics)
 target_link_libraries(edl_bench_dynamics PRIVATE edl_rigidbody benchmark::benchmark)
+# The full Pathfinder entry in process (FlightDynamics + the environment's sample), per integrator.
+add_executable(edl_bench_pathfinder pathfinder_bench.cpp)
+edl_target_defaults(edl_bench_pathfinder)
+target_link_libraries(edl_bench_pathfinder PRIVATE edl_dynamics_node edl_environment_node benchmark::benchmark)
+target_compile_definitions(edl_bench_pathfinder PRIVATE EDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Terrain generation throughput (docs/performance.md, "Terrain generation").
 add_executable(edl_bench_terrain terrain_bench.cpp)

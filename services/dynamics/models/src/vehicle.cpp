@@ -81,12 +81,42 @@ struct Vehicle::Impl {
       bodies[r].offset = off;
       off += kRootStateSize + static_cast<Eigen::Index>(bodies[r].members.size());
     }
+    ++topology_generation;  // the composite caches are stale
     dirty = true;
   }
+
+  // The last composite mass properties of each root and the member
+  // propellants they were computed for: every right-hand side needs them and
+  // they change only while a thruster burns (same inputs, same bits).
+  struct CompositeCache {
+    std::uint64_t topology{~std::uint64_t{0}};
+    std::vector<double> propellant;
+    MassProperties mp;
+  };
+  mutable std::vector<CompositeCache> composite_cache;  // by root index
+  std::uint64_t topology_generation{0};
 
   // Composite mass properties of root r in its frame, with member propellants
   // props[k] (k over members, or the stored values if props is null).
   MassProperties Composite(std::size_t r, const double* props) const {
+    const Body& root = bodies[r];
+    if (composite_cache.size() != bodies.size()) composite_cache.assign(bodies.size(), CompositeCache{});
+    CompositeCache& cache = composite_cache[r];
+    bool hit = cache.topology == topology_generation && cache.propellant.size() == root.members.size();
+    for (std::size_t k = 0; hit && k < root.members.size(); ++k) {
+      hit = cache.propellant[k] == std::max(0.0, props ? props[k] : bodies[root.members[k]].propellant);
+    }
+    if (hit) return cache.mp;
+    cache.mp = CompositeUncached(r, props);
+    cache.propellant.resize(root.members.size());
+    for (std::size_t k = 0; k < root.members.size(); ++k) {
+      cache.propellant[k] = std::max(0.0, props ? props[k] : bodies[root.members[k]].propellant);
+    }
+    cache.topology = topology_generation;
+    return cache.mp;
+  }
+
+  MassProperties CompositeUncached(std::size_t r, const double* props) const {
     const Body& root = bodies[r];
     double m = 0.0;
     Vec3 first = Vec3::Zero();
