@@ -250,6 +250,14 @@ std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereI
   auto& contexts = contexts_->contexts;
   contexts.clear();
   contexts_->valid = false;
+  // Root and state of every body, once (index = id - 1).
+  const std::size_t n = config_.bodies.size();
+  std::vector<std::uint32_t> root_of(n);
+  std::vector<RigidState> state_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    root_of[i] = vehicle_->Root(config_.bodies[i].id);
+    state_of[i] = vehicle_->State(config_.bodies[i].id);
+  }
   for (const std::uint32_t root : vehicle_->FreeBodyIds()) {
     const BodyConfig& rb = config_.bodies[root - 1];
     const AtmosphereInput& a = sample_of(root);
@@ -269,55 +277,58 @@ std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereI
     c.dof = vehicle_->GetDof(root);
     const auto& rt = runtime_[root - 1];
     if (!rb.aero.empty()) c.aero = rb.aero[rt.active_aero].model.get();
-    const RigidState rs = vehicle_->State(root);
-    for (const auto& b : config_.bodies) {
-      if (vehicle_->Root(b.id) != root) continue;
-      const RigidState bs = vehicle_->State(b.id);
+    const RigidState& rs = state_of[root - 1];
+    for (std::size_t i = 0; i < n; ++i) {
+      const BodyConfig& b = config_.bodies[i];
+      if (root_of[i] != root || b.parachutes.empty()) continue;
+      const RigidState& bs = state_of[i];
       Pose pose;
       pose.q_PC = (rs.q_NB.conjugate() * bs.q_NB).normalized();
       pose.p_PC_P = rs.q_NB.conjugate() * (bs.p_NB_N - rs.p_NB_N);
       for (std::size_t j = 0; j < b.parachutes.size(); ++j) {
-        const double td = runtime_[b.id - 1].deploy_time[j];
+        const double td = runtime_[i].deploy_time[j];
         if (std::isnan(td)) continue;
-        c.chutes.push_back({contexts_->chute_models[b.id - 1][j].get(), td, pose,
+        c.chutes.push_back({contexts_->chute_models[i][j].get(), td, pose,
                             Vec3(pose.p_PC_P + pose.q_PC * b.parachutes[j].config.ref.mrp_B)});
       }
     }
     contexts.emplace(root, std::move(c));
   }
-  // Loads of step k (at t_k) for every body.
-  std::map<std::uint32_t, LoadsResult> at_start;
-  for (const auto& [root, c] : contexts) at_start[root] = EvaluateLoads(c, vehicle_->State(root), ts);
-  std::vector<BodyLoadsOutput> out;
-  out.reserve(config_.bodies.size());
-  for (const auto& b : config_.bodies) {
-    const std::uint32_t root = vehicle_->Root(b.id);
-    const LoadsResult& lr = at_start[root];
-    const RigidState rs = vehicle_->State(root);
-    // Thrust of every body in the composite, in N.
+  // Loads of step k (at t_k) of every free composite: aerodynamics, thrust
+  // of its bodies (in body order; bodies without thrusters add nothing),
+  // sensed acceleration and drag area.
+  std::map<std::uint32_t, BodyLoadsOutput> of_root;
+  for (const auto& [root, c] : contexts) {
+    const LoadsResult lr = EvaluateLoads(c, state_of[root - 1], ts);
+    const RigidState& rs = state_of[root - 1];
     Vec3 f_thrust_N = Vec3::Zero();
     double mass_flow = 0.0;
-    for (const auto& other : config_.bodies) {
-      if (vehicle_->Root(other.id) != root) continue;
-      const ThrustOutput th = vehicle_->Thrust(other.id);
-      f_thrust_N += vehicle_->State(other.id).q_NB * th.f_B;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (root_of[i] != root || config_.bodies[i].definition.thrusters.empty()) continue;
+      const ThrustOutput th = vehicle_->Thrust(config_.bodies[i].id);
+      f_thrust_N += state_of[i].q_NB * th.f_B;
       mass_flow += th.mass_flow;
     }
     const double m = vehicle_->CompositeMassProperties(root).mass;
     const Vec3 a_sensed = (lr.f_aero_N + f_thrust_N) / m;
     BodyLoadsOutput l;
-    l.body_id = b.id;
     l.f_aero_N = lr.f_aero_N;
     l.f_thrust_N = f_thrust_N;
     l.a_sensed_N = a_sensed;
     l.accel_g = a_sensed.norm() / kStandardGravity;
     l.cd = lr.cd;
-    const Vec3 v_air_N = rs.v_NB_N - Vec3(0, 0, config_.planet.rotation_rate).cross(rs.p_NB_N) -
-                         contexts.at(root).atmosphere.wind_N;
+    const Vec3 v_air_N = rs.v_NB_N - Vec3(0, 0, config_.planet.rotation_rate).cross(rs.p_NB_N) - c.atmosphere.wind_N;
     l.drag_area = lr.qbar > 0.0 && v_air_N.norm() > 0.0 ? -lr.f_aero_N.dot(v_air_N.normalized()) / lr.qbar + 0.0
                                                         : 0.0;  // + 0.0: no -0
     l.mass_flow = mass_flow;
-    out.push_back(l);
+    of_root.emplace(root, l);
+  }
+  // Every body reports the loads of its composite.
+  std::vector<BodyLoadsOutput> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.push_back(of_root.at(root_of[i]));
+    out.back().body_id = config_.bodies[i].id;
   }
   contexts_->valid = true;
   return out;
