@@ -36,6 +36,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -94,6 +95,28 @@ const Scenario& Pathfinder() {
   return s;
 }
 
+// The fields of a BodyState that env::EvaluateSample reads (body id and name,
+// p_NB_N, v_NB_N, p_PB_P, alt, lat_deg, lon_deg), computed as MakeBodyState
+// computes them (ComputeKinematics), without the telemetry-only rest (Euler
+// angles, q_PB, composite CoM, mass, gravity): same sample, less work.
+edl::msg::BodyState SampleState(const edl::PlanetParams& planet, const edl::dyn::Vehicle& v,
+                                const edl::dyn::BodyConfig& b, double ts) {
+  const edl::dyn::RigidState st = v.State(b.id);
+  const edl::Kinematics kin = edl::ComputeKinematics(st.p_NB_N, st.v_NB_N, ts, planet);
+  edl::msg::BodyState s;
+  s.body_id(b.id);
+  s.body_name(b.name);
+  for (int i = 0; i < 3; ++i) {
+    s.p_NB_N()[i] = st.p_NB_N[i];
+    s.v_NB_N()[i] = st.v_NB_N[i];
+    s.p_PB_P()[i] = kin.p_P[i];
+  }
+  s.alt(kin.alt);
+  s.lat_deg(kin.lat * edl::kRadToDeg);
+  s.lon_deg(kin.lon * edl::kRadToDeg);
+  return s;
+}
+
 std::uint32_t IdOf(const edl::dyn::DynamicsConfig& c, const std::string& name) {
   for (const auto& b : c.bodies) {
     if (b.name == name) return b.id;
@@ -108,7 +131,9 @@ struct Flight {
 };
 
 // One entry from the entry interface to the lander's touchdown.
-Flight Fly(const Scenario& sc, Method method, edl::SimTimeNs dt0, int substeps) {
+// full_state: the environment's input is the complete BodyState of
+// MakeBodyState (what the dynamics node publishes), else SampleState.
+Flight Fly(const Scenario& sc, Method method, edl::SimTimeNs dt0, int substeps, bool full_state) {
   edl::dyn::DynamicsConfig cfg = sc.dynamics;
   cfg.integrator.method = method;
   cfg.integrator.substeps = substeps;
@@ -129,7 +154,9 @@ Flight Fly(const Scenario& sc, Method method, edl::SimTimeNs dt0, int substeps) 
     // the roots' samples only).
     atmosphere.clear();
     for (const std::uint32_t id : fd.vehicle().FreeBodyIds()) {
-      const edl::msg::BodyState s = edl::dyn::MakeBodyState(cfg.planet, fd.vehicle(), cfg.bodies[id - 1], k, t, run_id);
+      const edl::msg::BodyState s = full_state
+                                        ? edl::dyn::MakeBodyState(cfg.planet, fd.vehicle(), cfg.bodies[id - 1], k, t, run_id)
+                                        : SampleState(cfg.planet, fd.vehicle(), cfg.bodies[id - 1], ts);
       atmosphere.push_back(edl::dyn::AtmosphereInputOf(edl::env::EvaluateSample(sc.environment, s, ts)));
     }
     const std::vector<edl::dyn::BodyLoadsOutput> loads = fd.Step(k, t, dt, atmosphere);
@@ -153,16 +180,19 @@ Flight Fly(const Scenario& sc, Method method, edl::SimTimeNs dt0, int substeps) 
   }
 }
 
-// range(0) = method, range(1) = major step [us], range(2) = sub-steps.
+// range(0) = method, range(1) = major step [us], range(2) = sub-steps,
+// range(3) = 1: the environment samples the full BodyState (MakeBodyState),
+// 0: SampleState.
 void BM_PathfinderEntry(benchmark::State& state) {
   const auto method = static_cast<Method>(state.range(0));
   const edl::SimTimeNs dt = state.range(1) * 1000;
   const int substeps = static_cast<int>(state.range(2));
+  const bool full_state = state.range(3) != 0;
   const Scenario& sc = Pathfinder();
   Flight f;
   std::int64_t steps = 0, body_steps = 0;
   for (auto _ : state) {
-    f = Fly(sc, method, dt, substeps);
+    f = Fly(sc, method, dt, substeps, full_state);
     steps += f.steps;
     body_steps += f.body_steps;
   }
@@ -183,7 +213,9 @@ void BM_PathfinderEntry(benchmark::State& state) {
   state.counters["touchdown_s"] = f.touchdown;
   state.counters["v_td_mps"] = f.v_touchdown;
   state.counters["peak_g"] = f.max_g;
-  state.SetLabel(edl::dyn::MethodName(method));
+  char v_td[32];
+  std::snprintf(v_td, sizeof v_td, "%.9f", f.v_touchdown);
+  state.SetLabel(std::string(edl::dyn::MethodName(method)) + (full_state ? " full-state" : "") + " v_td " + v_td);
 }
 
 constexpr auto kRk4 = static_cast<std::int64_t>(Method::kRk4);
@@ -194,14 +226,22 @@ constexpr auto kErk = static_cast<std::int64_t>(Method::kArkodeErk);
 
 // 1 ms integration step: 1 ms major step x 1 for every method; RK4 also as
 // the scenario flies it (10 ms x 10 sub-steps, 5 ms x 10 after set_step),
-// which must reproduce the reference run's touchdown to the step.
+// which reproduces the reference run's touchdown to the step.
 BENCHMARK(BM_PathfinderEntry)
-    ->Args({kRk4, 1000, 1})
-    ->Args({kRk4, 10000, 10})
-    ->Args({kRk8, 1000, 1})
-    ->Args({kAdams, 1000, 1})
-    ->Args({kBdf, 1000, 1})
-    ->Args({kErk, 1000, 1})
+    ->Args({kRk4, 1000, 1, 1})
+    ->Args({kRk4, 1000, 1, 0})
+    ->Args({kRk4, 10000, 10, 1})
+    ->Args({kRk4, 10000, 10, 0})
+    ->Args({kRk8, 1000, 1, 0})
+    ->Args({kAdams, 1000, 1, 0})
+    ->Args({kBdf, 1000, 1, 0})
+    ->Args({kErk, 1000, 1, 0})
+    // Not a 1 ms step: SUNDIALS at a 10 ms major step (their own internal
+    // step inside it), RK8 at 10 ms x 10 sub-steps.
+    ->Args({kRk8, 10000, 10, 0})
+    ->Args({kAdams, 10000, 1, 0})
+    ->Args({kBdf, 10000, 1, 0})
+    ->Args({kErk, 10000, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
