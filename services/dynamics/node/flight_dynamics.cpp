@@ -111,6 +111,10 @@ struct FlightDynamics::StepContexts {
   std::vector<std::vector<std::unique_ptr<aero::Parachute>>> chute_models;  // by body index, parachute
   std::map<std::uint32_t, CompositeContext> contexts;                        // by free root id
   bool valid{false};
+  // Scratch of Loads, by body index: root id, state, loads of the composite.
+  std::vector<std::uint32_t> root_of;
+  std::vector<RigidState> state_of;
+  std::vector<BodyLoadsOutput> of_root;
 };
 
 FlightDynamics::FlightDynamics(DynamicsConfig config)
@@ -252,8 +256,10 @@ std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereI
   contexts_->valid = false;
   // Root and state of every body, once (index = id - 1).
   const std::size_t n = config_.bodies.size();
-  std::vector<std::uint32_t> root_of(n);
-  std::vector<RigidState> state_of(n);
+  auto& root_of = contexts_->root_of;
+  auto& state_of = contexts_->state_of;
+  root_of.resize(n);
+  state_of.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     root_of[i] = vehicle_->Root(config_.bodies[i].id);
     state_of[i] = vehicle_->State(config_.bodies[i].id);
@@ -297,7 +303,8 @@ std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereI
   // Loads of step k (at t_k) of every free composite: aerodynamics, thrust
   // of its bodies (in body order; bodies without thrusters add nothing),
   // sensed acceleration and drag area.
-  std::map<std::uint32_t, BodyLoadsOutput> of_root;
+  auto& of_root = contexts_->of_root;
+  of_root.resize(n);
   for (const auto& [root, c] : contexts) {
     const LoadsResult lr = EvaluateLoads(c, state_of[root - 1], ts);
     const RigidState& rs = state_of[root - 1];
@@ -321,13 +328,13 @@ std::vector<BodyLoadsOutput> FlightDynamics::Loads(const std::vector<AtmosphereI
     l.drag_area = lr.qbar > 0.0 && v_air_N.norm() > 0.0 ? -lr.f_aero_N.dot(v_air_N.normalized()) / lr.qbar + 0.0
                                                         : 0.0;  // + 0.0: no -0
     l.mass_flow = mass_flow;
-    of_root.emplace(root, l);
+    of_root[root - 1] = l;
   }
   // Every body reports the loads of its composite.
   std::vector<BodyLoadsOutput> out;
   out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out.push_back(of_root.at(root_of[i]));
+    out.push_back(of_root[root_of[i] - 1]);
     out.back().body_id = config_.bodies[i].id;
   }
   contexts_->valid = true;
