@@ -12,8 +12,8 @@
 // Commands: NOT the state-machine engine. A fixed schedule of the dynamics
 // commands at the times the state machines of scenarios/pathfinder_sequence.yaml
 // gave them in a reference run (`edl run scenarios/pathfinder.yaml`, RK4,
-// 10 ms major step x 10 sub-steps, the dynamics' events in
-// events/events.csv): parachute deploy, heat-shield separation with the
+// 10 ms major step x 10 sub-steps, the dynamics' rows of the run's
+// events.csv): parachute deploy, heat-shield separation with the
 // backshell aerodynamics switch, RAD rockets on, bridle cut (lander
 // separation) and rockets off. The state machine's guards read the radar
 // altimeter (instruments service, with noise) and the terrain, which this
@@ -51,7 +51,7 @@ using edl::dyn::DynamicsCommand;
 using Kind = DynamicsCommand::Kind;
 using Method = edl::dyn::IntegratorConfig::Method;
 
-constexpr double kReferenceTouchdown = 285.31;  // [s] the reference run (docs/validation.md: 285.33 s, an older scenario)
+constexpr double kReferenceTouchdown = 285.31;  // [s] this tree's reference run (docs/validation.md lists 285.33 s)
 constexpr double kTouchdownTolerance = 1.0;     // [s] see the check below
 constexpr edl::SimTimeNs kSetStepTime = 277'650'000'000;  // airbags: set_step 0.005, effective step 27765
 constexpr edl::SimTimeNs kSetStepDt = 5'000'000;
@@ -62,7 +62,7 @@ struct Scheduled {
 };
 
 // The dynamics commands of the reference run, at the step the dynamics
-// executed them (its events in events/events.csv).
+// executed them (the dynamics' rows of its events.csv).
 std::vector<Scheduled> Schedule() {
   return {
       {174'190'000'000, {Kind::kDeploy, "main", 0.0, ""}},
