@@ -129,6 +129,12 @@ terrain:
     margin_m: 2
     margin_fraction: 0.01     # footprint radius growth per metre of predicted ground track
     relief_m: 200             # craters up to 1 km across: 200 m deep
+    # The look-ahead follows the lander's nominal trajectory (a run of this
+    # scenario thinned to 0.5 s by tools/nominal_trajectory.py) from its
+    # current state; use_nominal: false flies it straight instead.
+    nominal:
+      - {body: lander, file: data/pathfinder_terrain_lander_nominal.csv}
+    use_nominal: true
 
 instruments:
   altimeters:

@@ -76,8 +76,8 @@ PY
 if [[ $TRANSPORT == dds ]]; then
   grep -q "over DDS" "$WORK/a/logs/instruments.log" || fail "the instruments did not receive patches over DDS"
   "$BIN/edl" run scenarios/pathfinder_terrain.yaml --out "$WORK/shm" > "$WORK/shm.txt" 2>&1 || { cat "$WORK/shm.txt"; fail "shm run exited non-zero"; }
-  for f in "$WORK/shm/telemetry/"*.csv; do
-    cmp "$f" "$WORK/a/telemetry/$(basename "$f")" || fail "telemetry $(basename "$f") differs between the shm and dds transports"
+  for csvf in "$WORK/shm/telemetry/"*.csv; do
+    cmp "$csvf" "$WORK/a/telemetry/$(basename "$csvf")" || fail "telemetry $(basename "$csvf") differs between the shm and dds transports"
   done
   python3 - "$WORK/shm/terrain_report.json" "$R" <<'PY' || fail "the terrain reports of the two transports differ"
 import json, sys

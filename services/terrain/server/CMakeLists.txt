@@ -7,13 +7,14 @@ add_library(edl_terrain_server STATIC
   src/sampled_generator.cpp
   src/patch_buffer.cpp
   src/oracle.cpp
+  src/nominal.cpp
   src/terrain_server.cpp)
 target_include_directories(edl_terrain_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(edl_terrain_server PUBLIC edl_terrain_models Threads::Threads)
 edl_target_defaults(edl_terrain_server)
 
 edl_add_test(edl_terrain_server_test
-  SOURCES test/oracle_test.cpp test/patch_buffer_test.cpp test/tiling_test.cpp
+  SOURCES test/oracle_test.cpp test/nominal_test.cpp test/patch_buffer_test.cpp test/tiling_test.cpp
   LIBS edl_terrain_server)
 
 # The scenario keys of the server (config loader only; shared by the terrain

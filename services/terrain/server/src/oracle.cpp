@@ -57,10 +57,25 @@ Vec3 BoresightP(const InstrumentPointing& pointing, const BodyKinematics& body, 
   return (R_PL * pointing.boresight_L).normalized();
 }
 
-Footprint Oracle::FootprintAt(double t, double tau, const BodyKinematics& body, const InstrumentPointing& pointing) const {
+BodyKinematics Oracle::Propagate(double t, double tau, const BodyKinematics& body) const {
+  BodyKinematics out = body;
+  const auto it = config_.nominal.find(body.body_id);
+  if (it == config_.nominal.end()) {
+    out.p_PB_P = body.p_PB_P + body.v_PB_P * tau;
+    return out;
+  }
+  const NominalSample a = it->second->At(t), b = it->second->At(t + tau);
+  out.p_PB_P = body.p_PB_P + (b.p_PB_P - a.p_PB_P);
+  out.v_PB_P = body.v_PB_P + (b.v_PB_P - a.v_PB_P);
+  out.q_PB = (b.q_PB * a.q_PB.conjugate() * body.q_PB).normalized();
+  return out;
+}
+
+Footprint Oracle::FootprintAt(double t, double tau, const BodyKinematics& now, const InstrumentPointing& pointing) const {
   Footprint f;
   f.t = t + tau;
-  const Vec3 o = body.p_PB_P + body.v_PB_P * tau;
+  const BodyKinematics body = Propagate(t, tau, now);
+  const Vec3 o = body.p_PB_P;
   const Spherical s = ToSpherical(o);
   const Mat3 R_PL = RotationPL(s.lat, s.lon);
   const Vec3 d = BoresightP(pointing, body, R_PL);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "edl/scenario.hpp"
+
 namespace edl::terrain {
 
 std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, double dt) {
@@ -29,6 +31,24 @@ std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, 
   q.budget_px_per_step = static_cast<std::uint64_t>(s->Integer("budget_px_per_step", static_cast<std::int64_t>(q.budget_px_per_step), 1, std::int64_t{1} << 40));
   // The latency in whole steps of the run's major step.
   q.latency_steps = static_cast<std::uint64_t>(std::ceil(o.latency / dt - 1e-9));
+  // Nominal trajectories the look-ahead follows, one per body at most.
+  const auto bodies = ListBodies(root);
+  const double rotation_rate = ParsePlanet(root).rotation_rate;
+  for (const config::Node& n : s->OptionalSequence("nominal")) {
+    const std::string body = n.String("body");
+    std::uint32_t id = 0;
+    for (const auto& b : bodies) id = b.name == body ? b.id : id;
+    if (id == 0) n.FailKey("body", "no body named '" + body + "' in vehicle.bodies");
+    if (o.nominal.count(id) > 0) n.FailKey("body", "a second nominal trajectory for body '" + body + "'");
+    const std::string file = n.File("file");
+    try {
+      o.nominal[id] = std::make_shared<const NominalTrajectory>(ReadNominalTrajectory(file, rotation_rate));
+    } catch (const std::runtime_error& e) {
+      n.FailKey("file", e.what());
+    }
+    n.Finish();
+  }
+  if (!s->Bool("use_nominal", true)) o.nominal.clear();
   s->Finish();
   if (const auto run = root.OptionalChild("run")) c.paced_rate = run->Number("rate", 0.0, config::kNonNegative);
   return c;

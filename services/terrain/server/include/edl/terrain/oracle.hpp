@@ -9,8 +9,10 @@
 // Footprint model (DSENDS-style terrain server, Balaram et al., "DSENDS - A
 // High-Fidelity Dynamics and Spacecraft Simulator for Entry, Descent and
 // Surface Landing", IEEE Aerospace 2002, sec. on terrain): the boresight ray
-// from the body position propagated with its current planet-relative velocity,
-// p(tau) = p_PB_P + v_PB_P tau, is intersected with the sphere of radius
+// from the body position propagated over the horizon, along the motion of the
+// body's nominal trajectory from its current state when the scenario gives
+// one (nominal.hpp), else with its current planet-relative velocity and
+// attitude, p(tau) = p_PB_P + v_PB_P tau, is intersected with the sphere of radius
 // R + surface_height (or stopped at max_range); the needed ground spacing is
 // range * angular_resolution; the footprint radius is
 // range * tan(footprint_half_angle) + margin + relief * tan(off-vertical angle)
@@ -39,11 +41,13 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "edl/math.hpp"
+#include "edl/terrain/nominal.hpp"
 #include "edl/terrain/patch.hpp"
 #include "edl/terrain/patch_buffer.hpp"
 
@@ -90,6 +94,9 @@ struct OracleConfig {
   // altimeter cannot see the ground anyway.
   int max_tiles_per_footprint{36};
   double backup_hold{2.0};            // [s] a backup is sized to last this long at the current speed
+  // Nominal trajectories by body id: the look-ahead of those bodies follows
+  // them (nominal.hpp); the others fly straight.
+  std::map<std::uint32_t, std::shared_ptr<const NominalTrajectory>> nominal;
 };
 
 // Throws std::invalid_argument naming the field.
@@ -118,6 +125,9 @@ class Oracle {
   explicit Oracle(OracleConfig config);
   const OracleConfig& config() const { return config_; }
 
+  // The body's predicted kinematics at t + tau from its state at t: along its
+  // nominal trajectory's motion if it has one, else straight, attitude held.
+  BodyKinematics Propagate(double t, double tau, const BodyKinematics& body) const;
   // The footprint of the boresight of `pointing` from `body` at time t + tau.
   Footprint FootprintAt(double t, double tau, const BodyKinematics& body, const InstrumentPointing& pointing) const;
   // config.samples footprints over [t, t + horizon].

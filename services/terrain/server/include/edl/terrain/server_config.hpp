@@ -8,6 +8,7 @@
 //     horizon_s, samples, latency_s, budget_px_per_step, tile_size,
 //     backup_size, backup_hold_s, tile_slots, max_tiles_per_footprint,
 //     margin_m, margin_fraction, relief_m, max_level
+//     nominal: [{body: <name>, file: <csv>}]  nominal trajectories (nominal.hpp)
 //     (table with defaults: services/terrain/README.md)
 //
 //   instruments.altimeters[].  (pointing, read by the Oracle; the instruments'
