@@ -282,6 +282,35 @@ void CellObjects(std::uint64_t class_seed, std::int64_t I, std::int64_t J, doubl
   }
 }
 
+// Samples of window w (heights `grid`, row-major) strictly within r_out [m]
+// of the object at (lat, lon) on the sphere `radius` (local equirectangular
+// distances: north radius dlat, east radius cos(lat) dlon): calls
+// f(sample, r2) with the sample's height and its squared distance [m^2].
+template <class F>
+void ForEachSampleInDisc(const WindowGeo& w, float* grid, double radius, double lat, double lon, double r_out, F&& f) {
+  const double r_out2 = r_out * r_out;
+  const double cl = std::max(std::cos(lat), 1e-9);
+  const auto i_lo = static_cast<std::int64_t>(std::ceil((lat - r_out / radius + kHalfPi) / w.step));
+  const auto i_hi = static_cast<std::int64_t>(std::floor((lat + r_out / radius + kHalfPi) / w.step));
+  const std::int64_t r_a = std::max(i_lo, w.row0), r_b = std::min(i_hi, w.row0 + w.rows - 1);
+  for (std::int64_t i = r_a; i <= r_b; ++i) {
+    const double dn = radius * (w.Lat(i) - lat);
+    const double rem = r_out2 - dn * dn;
+    if (rem <= 0.0) continue;
+    const double half = std::sqrt(rem) / (radius * cl);
+    const auto j_lo = static_cast<std::int64_t>(std::ceil((lon - half + kPi) / w.step));
+    const auto j_hi = static_cast<std::int64_t>(std::floor((lon + half + kPi) / w.step));
+    const std::int64_t c_a = std::max(j_lo, w.col0), c_b = std::min(j_hi, w.col0 + w.cols - 1);
+    float* row = grid + static_cast<std::size_t>(i - w.row0) * static_cast<std::size_t>(w.cols);
+    for (std::int64_t j = c_a; j <= c_b; ++j) {
+      const double de = radius * cl * (w.Lon(j) - lon);
+      const double r2 = dn * dn + de * de;
+      if (r2 >= r_out2) continue;
+      f(row[j - w.col0], r2);
+    }
+  }
+}
+
 // Size classes: geometric bins of ratio sqrt(2) from d_min to d_max.
 std::vector<std::pair<double, double>> Bins(double d_min, double d_max) {
   std::vector<std::pair<double, double>> out;
@@ -487,28 +516,8 @@ void CraterField::Apply(const PatchKey& key, float* height) const {
     ForEachCell(w, rad, sc.cell, rmax, [&](std::int64_t I, std::int64_t J) {
       CellObjects(cs, I, J, sc.cell, rad, sc.density, [&](double lat, double lon, double u) {
         const double d = std::pow(a_lo - u * (a_lo - a_hi), -1.0 / b);
-        const double r_out = config_.ejecta_extent * d / 2.0;
-        const double r_out2 = r_out * r_out;
-        const double cl = std::max(std::cos(lat), 1e-9);
-        const auto i_lo = static_cast<std::int64_t>(std::ceil((lat - r_out / rad + kHalfPi) / w.step));
-        const auto i_hi = static_cast<std::int64_t>(std::floor((lat + r_out / rad + kHalfPi) / w.step));
-        const std::int64_t r_a = std::max(i_lo, w.row0), r_b = std::min(i_hi, w.row0 + w.rows - 1);
-        for (std::int64_t i = r_a; i <= r_b; ++i) {
-          const double dn = rad * (w.Lat(i) - lat);
-          const double rem = r_out2 - dn * dn;
-          if (rem <= 0.0) continue;
-          const double half = std::sqrt(rem) / (rad * cl);
-          const auto j_lo = static_cast<std::int64_t>(std::ceil((lon - half + kPi) / w.step));
-          const auto j_hi = static_cast<std::int64_t>(std::floor((lon + half + kPi) / w.step));
-          const std::int64_t c_a = std::max(j_lo, w.col0), c_b = std::min(j_hi, w.col0 + w.cols - 1);
-          float* row = height + static_cast<std::size_t>(i - w.row0) * static_cast<std::size_t>(w.cols);
-          for (std::int64_t j = c_a; j <= c_b; ++j) {
-            const double de = rad * cl * (w.Lon(j) - lon);
-            const double r2 = dn * dn + de * de;
-            if (r2 >= r_out2) continue;
-            row[j - w.col0] += static_cast<float>(Profile(std::sqrt(r2), d));
-          }
-        }
+        ForEachSampleInDisc(w, height, rad, lat, lon, config_.ejecta_extent * d / 2.0,
+                            [&](float& h, double r2) { h += static_cast<float>(Profile(std::sqrt(r2), d)); });
       });
     });
   }
@@ -625,29 +634,10 @@ void RockField::Apply(const PatchKey& key, float* height) const {
         const double r_out = d / 2.0;
         const double r_out2 = r_out * r_out;
         const double hmax = config_.height_ratio * d;
-        const double cl = std::max(std::cos(lat), 1e-9);
-        const auto i_lo = static_cast<std::int64_t>(std::ceil((lat - r_out / rad + kHalfPi) / w.step));
-        const auto i_hi = static_cast<std::int64_t>(std::floor((lat + r_out / rad + kHalfPi) / w.step));
-        const std::int64_t r_a = std::max(i_lo, w.row0), r_b = std::min(i_hi, w.row0 + w.rows - 1);
-        for (std::int64_t i = r_a; i <= r_b; ++i) {
-          const double dn = rad * (w.Lat(i) - lat);
-          const double rem = r_out2 - dn * dn;
-          if (rem <= 0.0) continue;
-          const double half = std::sqrt(rem) / (rad * cl);
-          const auto j_lo = static_cast<std::int64_t>(std::ceil((lon - half + kPi) / w.step));
-          const auto j_hi = static_cast<std::int64_t>(std::floor((lon + half + kPi) / w.step));
-          const std::int64_t c_a = std::max(j_lo, w.col0), c_b = std::min(j_hi, w.col0 + w.cols - 1);
-          float* row = top.data() + static_cast<std::size_t>(i - w.row0) * static_cast<std::size_t>(w.cols);
-          for (std::int64_t j = c_a; j <= c_b; ++j) {
-            const double de = rad * cl * (w.Lon(j) - lon);
-            const double r2 = dn * dn + de * de;
-            if (r2 >= r_out2) continue;
-            const auto hv = static_cast<float>(hmax * std::sqrt(1.0 - r2 / r_out2));
-            float& t = row[j - w.col0];
-            t = std::max(t, hv);
-            any = true;
-          }
-        }
+        ForEachSampleInDisc(w, top.data(), rad, lat, lon, r_out, [&](float& t, double r2) {
+          t = std::max(t, static_cast<float>(hmax * std::sqrt(1.0 - r2 / r_out2)));
+          any = true;
+        });
       });
     });
   }
