@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "edl/dds.hpp"
+#include "edl/terrain/patch_message.hpp"
 #include "edl/terrain/synthetic_terrain.hpp"
 #include "edl/topics.hpp"
 #include "edl_idl/terrain.h"
@@ -69,19 +70,8 @@ int main(int argc, char** argv) {
       double bytes = 0.0;
       for (std::uint32_t i = 0; i < count; ++i) {
         const edl::terrain::Patch patch = gen.Generate(KeyOf(i));
-        edl::msg::TerrainPatch m;
-        m.run_id("patch-link");
-        m.step(i / 8);
-        m.index(i % 8);
-        m.slot(i % 64);
-        m.role(1);
-        m.level(patch.key.level);
-        m.row0(patch.key.row0);
-        m.col0(patch.key.col0);
-        m.rows(patch.key.rows);
-        m.cols(patch.key.cols);
-        m.step_rad(patch.step);
-        m.height(patch.height);
+        edl::msg::TerrainPatch m = edl::terrain::PatchMessage(patch, edl::terrain::SlotRole::kTile, 0, i % 64, "patch-link",
+                                                              i / 8, i % 8);
         w.Write(m);
         bytes += 4.0 * static_cast<double>(patch.height.size());
       }
@@ -103,14 +93,14 @@ int main(int argc, char** argv) {
     double bytes = 0.0;
     Clock::time_point first{};
     waiter.Add(r.condition(), [&] {
-      return r.TakeAll([&](const edl::msg::TerrainPatch& m) {
+      return r.TakeAll([&](const edl::msg::TerrainPatch& sample) {
         if (got.empty()) first = Clock::now();
+        edl::msg::TerrainPatch m = sample;
         const std::uint32_t i = static_cast<std::uint32_t>(m.step()) * 8U + m.index();
         const edl::terrain::Patch want = gen.Generate(KeyOf(i));
-        const bool same = m.level() == want.key.level && m.row0() == want.key.row0 && m.col0() == want.key.col0 &&
-                          m.rows() == want.key.rows && m.cols() == want.key.cols && m.step_rad() == want.step &&
-                          m.height().size() == want.height.size() &&
-                          std::memcmp(m.height().data(), want.height.data(), 4 * want.height.size()) == 0;
+        const edl::terrain::Patch have = edl::terrain::PatchOfMessage(m);
+        const bool same = have.key == want.key && have.step == want.step && have.height.size() == want.height.size() &&
+                          std::memcmp(have.height.data(), want.height.data(), 4 * want.height.size()) == 0;
         if (!same) {
           ++bad;
           std::fprintf(stderr, "recv: patch %u differs from the generator's\n", i);
@@ -119,7 +109,7 @@ int main(int argc, char** argv) {
           ++bad;
           std::fprintf(stderr, "recv: patch %u received twice\n", i);
         }
-        bytes += 4.0 * static_cast<double>(m.height().size());
+        bytes += 4.0 * static_cast<double>(have.height.size());
       });
     });
     std::fprintf(stderr, "recv: listening on domain %d\n", domain);

@@ -213,6 +213,14 @@ class StepInbox {
     v.erase(v.begin());
     return out;
   }
+  // Moves out every sample of step k received so far (empty if none).
+  std::vector<T> TakeAt(std::uint64_t step) {
+    auto it = by_step_.find(step);
+    if (it == by_step_.end()) return {};
+    std::vector<T> out = std::move(it->second);
+    by_step_.erase(it);
+    return out;
+  }
   std::size_t CountAt(std::uint64_t step) const {
     auto it = by_step_.find(step);
     return it == by_step_.end() ? 0 : it->second.size();

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "edl/terrain/patch_message.hpp"
+
 namespace edl::instruments {
 
 InstrumentsConfig ParseInstrumentsConfig(const config::Node& root) {
@@ -160,7 +162,7 @@ void InstrumentsNode::ReceivePatches(std::uint64_t k) {
   const msg::TerrainServerStatus& st = status.front();
   const std::uint32_t n = st.patches();
   WaitFor([&] { return patches_->CountAt(k) >= n; }, "the terrain patches of the step (transport dds)");
-  std::vector<msg::TerrainPatch> got = *patches_->At(k);
+  std::vector<msg::TerrainPatch> got = patches_->TakeAt(k);
   patches_->EraseBefore(k + 1);
   if (got.size() != n)
     throw std::runtime_error("terrain patches of step " + std::to_string(k) + ": " + std::to_string(got.size()) +
@@ -171,29 +173,13 @@ void InstrumentsNode::ReceivePatches(std::uint64_t k) {
     if (m.index() != i)
       throw std::runtime_error("terrain patches of step " + std::to_string(k) + ": patch number " + std::to_string(i) +
                                " missing or repeated");
-    ViewPatch v;
-    v.patch.key = terrain::PatchKey{m.level(), m.row0(), m.col0(), m.rows(), m.cols()};
-    v.patch.step = m.step_rad();
-    v.patch.height = std::move(m.height());
-    v.role = static_cast<terrain::SlotRole>(m.role());
-    v.instrument = m.instrument();
     try {
-      received_->Stage(m.slot(), std::move(v));
+      received_->Stage(m.slot(), ViewPatch{terrain::PatchOfMessage(m), static_cast<terrain::SlotRole>(m.role()), m.instrument()});
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error("step " + std::to_string(k) + ": " + e.what());
     }
   }
-  terrain::ServerStats s;
-  s.patches_generated = st.patches_generated();
-  s.backups_generated = st.backups_generated();
-  s.pixels_generated = st.pixels_generated();
-  s.late_patches = st.late_patches();
-  s.worst_lateness = st.worst_lateness_s();
-  s.mean_generation_ns_per_px = st.mean_generation_ns_per_px();
-  s.mean_transport_ns_per_px = st.mean_transport_ns_per_px();
-  s.dropped_needs = st.dropped_needs();
-  s.latency_steps = st.latency_steps();
-  received_->SetServerStats(s);
+  received_->SetServerStats(terrain::StatsOfMessage(st));
 }
 
 bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {

@@ -3,6 +3,7 @@
 #include "edl/rng.hpp"
 #include "edl/terrain/esri_ascii_dem.hpp"
 #include "edl/terrain/generator_source.hpp"
+#include "edl/terrain/patch_message.hpp"
 #include "edl/terrain/plane_terrain.hpp"
 #include "edl/terrain/reference_surface.hpp"
 #include "edl/terrain/sampled_generator.hpp"
@@ -105,6 +106,7 @@ TerrainServiceConfig ParseTerrainConfig(const config::Node& root, std::uint64_t 
   t.Claim("server");
   t.Finish();
   if (cfg.server) {
+    ParseNominal(root, cfg.server->oracle);
     cfg.server->oracle.reference_radius = R;
     cfg.server->oracle.surface_height = cfg.nominal_height;
     // The pointing of every altimeter (the instruments' parser validates the
@@ -136,39 +138,13 @@ void DdsPatchSink::Write(std::uint32_t slot, const Patch& patch, SlotRole role, 
                              ", more than the DDS patch history holds (edl_patch_writer); lower "
                              "terrain.server.budget_px_per_step or use transport shm");
   }
-  msg::TerrainPatch m;
-  m.run_id(run_id_);
-  m.step(uploaded_step);
-  m.index(count_);
-  m.slot(slot);
-  m.role(static_cast<std::int32_t>(role));
-  m.instrument(instrument);
-  m.level(patch.key.level);
-  m.row0(patch.key.row0);
-  m.col0(patch.key.col0);
-  m.rows(patch.key.rows);
-  m.cols(patch.key.cols);
-  m.step_rad(patch.step);
-  m.height(patch.height);
+  msg::TerrainPatch m = PatchMessage(patch, role, instrument, slot, run_id_, uploaded_step, count_);
   writer_.Write(m);
   ++count_;
 }
 
 msg::TerrainServerStatus DdsPatchSink::Status(std::uint64_t k) const {
-  msg::TerrainServerStatus s;
-  s.run_id(run_id_);
-  s.step(k);
-  s.patches(step_ == k ? count_ : 0);
-  s.patches_generated(stats_.patches_generated);
-  s.backups_generated(stats_.backups_generated);
-  s.pixels_generated(stats_.pixels_generated);
-  s.late_patches(stats_.late_patches);
-  s.worst_lateness_s(stats_.worst_lateness);
-  s.mean_generation_ns_per_px(stats_.mean_generation_ns_per_px);
-  s.mean_transport_ns_per_px(stats_.mean_transport_ns_per_px);
-  s.dropped_needs(stats_.dropped_needs);
-  s.latency_steps(stats_.latency_steps);
-  return s;
+  return StatusMessage(stats_, run_id_, k, step_ == k ? count_ : 0);
 }
 
 void TerrainNode::Configure(const config::Node& scenario, std::uint64_t seed) {

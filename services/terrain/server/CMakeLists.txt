@@ -17,8 +17,8 @@ edl_add_test(edl_terrain_server_test
   SOURCES test/oracle_test.cpp test/nominal_test.cpp test/patch_buffer_test.cpp test/tiling_test.cpp
   LIBS edl_terrain_server)
 
-# The scenario keys of the server (config loader only; shared by the terrain
-# and instruments nodes).
-add_library(edl_terrain_server_config STATIC src/server_config.cpp)
+# The scenario keys of the server and the messages of its DDS transport
+# (shared by the terrain and instruments nodes).
+add_library(edl_terrain_server_config STATIC src/server_config.cpp src/patch_message.cpp)
 target_link_libraries(edl_terrain_server_config PUBLIC edl_terrain_server edl_common)
 edl_target_defaults(edl_terrain_server_config)
