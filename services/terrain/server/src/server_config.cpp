@@ -31,27 +31,36 @@ std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, 
   q.budget_px_per_step = static_cast<std::uint64_t>(s->Integer("budget_px_per_step", static_cast<std::int64_t>(q.budget_px_per_step), 1, std::int64_t{1} << 40));
   // The latency in whole steps of the run's major step.
   q.latency_steps = static_cast<std::uint64_t>(std::ceil(o.latency / dt - 1e-9));
-  // Nominal trajectories the look-ahead follows, one per body at most.
+  // Read by the terrain alone (ParseNominal): only its Oracle uses them.
+  s->Claim("nominal");
+  s->Claim("use_nominal");
+  s->Finish();
+  if (const auto run = root.OptionalChild("run")) c.paced_rate = run->Number("rate", 0.0, config::kNonNegative);
+  return c;
+}
+
+void ParseNominal(const config::Node& root, OracleConfig& oracle) {
+  const config::Node s = root.Child("terrain").Child("server");
+  if (!s.Bool("use_nominal", true)) {
+    s.Claim("nominal");
+    return;
+  }
   const auto bodies = ListBodies(root);
   const double rotation_rate = ParsePlanet(root).rotation_rate;
-  for (const config::Node& n : s->OptionalSequence("nominal")) {
+  for (const config::Node& n : s.OptionalSequence("nominal")) {
     const std::string body = n.String("body");
     std::uint32_t id = 0;
     for (const auto& b : bodies) id = b.name == body ? b.id : id;
     if (id == 0) n.FailKey("body", "no body named '" + body + "' in vehicle.bodies");
-    if (o.nominal.count(id) > 0) n.FailKey("body", "a second nominal trajectory for body '" + body + "'");
+    if (oracle.nominal.count(id) > 0) n.FailKey("body", "a second nominal trajectory for body '" + body + "'");
     const std::string file = n.File("file");
     try {
-      o.nominal[id] = std::make_shared<const NominalTrajectory>(ReadNominalTrajectory(file, rotation_rate));
+      oracle.nominal[id] = std::make_shared<const NominalTrajectory>(ReadNominalTrajectory(file, rotation_rate));
     } catch (const std::runtime_error& e) {
       n.FailKey("file", e.what());
     }
     n.Finish();
   }
-  if (!s->Bool("use_nominal", true)) o.nominal.clear();
-  s->Finish();
-  if (const auto run = root.OptionalChild("run")) c.paced_rate = run->Number("rate", 0.0, config::kNonNegative);
-  return c;
 }
 
 InstrumentPointing ParsePointing(const config::Node& a, const std::string& name, std::uint32_t body_id) {

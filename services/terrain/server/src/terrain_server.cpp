@@ -24,15 +24,21 @@ std::uint32_t SlotFloats(const OracleConfig& c) {
   return side * side;
 }
 
+namespace {
+// Transport "shm": the segment, one backup slot per instrument, then the tiles.
+std::unique_ptr<PatchSink> SharedMemorySink(const TerrainServerConfig& c, std::size_t instruments,
+                                            const std::string& segment) {
+  if (c.transport != "shm")
+    throw std::invalid_argument("terrain server: transport '" + c.transport +
+                                "' needs a patch sink from the node (shared memory is 'shm')");
+  return std::make_unique<PatchBufferWriter>(segment, static_cast<std::uint32_t>(instruments) + Checked(c.scheduler).tile_slots,
+                                             SlotFloats(c.oracle));
+}
+}  // namespace
+
 TerrainServer::TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
                              std::vector<InstrumentPointing> instruments, const std::string& segment)
-    : TerrainServer(config, std::move(generator), instruments,
-                    config.transport == "shm"
-                        ? std::make_unique<PatchBufferWriter>(
-                              segment, static_cast<std::uint32_t>(instruments.size()) + Checked(config.scheduler).tile_slots,
-                              SlotFloats(config.oracle))
-                        : throw std::invalid_argument("terrain server: transport '" + config.transport +
-                                                      "' needs a patch sink from the node (shared memory is 'shm')")) {}
+    : TerrainServer(config, std::move(generator), instruments, SharedMemorySink(config, instruments.size(), segment)) {}
 
 TerrainServer::TerrainServer(TerrainServerConfig config, std::shared_ptr<const PatchGenerator> generator,
                              std::vector<InstrumentPointing> instruments, std::unique_ptr<PatchSink> sink)
@@ -48,10 +54,6 @@ TerrainServer::TerrainServer(TerrainServerConfig config, std::shared_ptr<const P
     throw std::invalid_argument("terrain server: unknown transport '" + config_.transport + "' (shm or dds)");
   for (const auto& p : instruments_) Validate(p);
   sink_->WriteStats(Stats());
-}
-
-std::uint32_t TerrainServer::slot_count() const {
-  return static_cast<std::uint32_t>(instruments_.size()) + config_.scheduler.tile_slots;
 }
 
 TerrainServer::StepResult TerrainServer::Step(std::uint64_t k, double t, double dt,

@@ -34,6 +34,12 @@ namespace edl::terrain {
 // Throws config::ConfigError.
 std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, double dt);
 
+// `terrain.server.nominal` / `use_nominal` into oracle.nominal (the server
+// must exist). Only the terrain reads them (ParseTerrainServer claims
+// them): the files are read once, by the service whose Oracle uses them.
+// Throws config::ConfigError naming the entry, or the file, line and column.
+void ParseNominal(const config::Node& root, OracleConfig& oracle);
+
 // The pointing keys of one instrument entry (no Finish: the entry belongs to
 // the instruments' parser). Throws config::ConfigError.
 InstrumentPointing ParsePointing(const config::Node& entry, const std::string& name, std::uint32_t body_id);

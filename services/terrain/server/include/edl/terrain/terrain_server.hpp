@@ -55,8 +55,6 @@ class TerrainServer {
   ServerStats Stats() const;
   const SchedulerStats& scheduler_stats() const { return scheduler_.stats(); }
   const Oracle& oracle() const { return oracle_; }
-  // Slots the server addresses: one backup per instrument, then the tiles.
-  std::uint32_t slot_count() const;
   // Patches generated per pyramid level (tiles and backups).
   const std::vector<std::uint64_t>& generated_per_level() const { return per_level_; }
 
