@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "edl/test_util.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,15 +22,7 @@ namespace {
 
 double Dms(double d, double m, double s) { return (d + m / 60.0 + s / 3600.0) * kDegToRad; }
 
-template <class F>
-std::string InvalidArgumentMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::InvalidArgumentMessage;
 
 TEST(GeodeticNominal, Wgs84EpsgWorkedExample) {
   const PlanetShape wgs = EarthWgs84Preset().shape;

@@ -4,7 +4,7 @@
 // Order of convergence of the fixed-step methods: the error ratio when halving
 // the step is 2^p (p = 4 for RK4, 8 for Fehlberg's order-8 weights).
 #include "edl/dyn/integrator.hpp"
-#include "test_util.hpp"
+#include "edl/test_util.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Mass properties against hand-computed values (parallel-axis theorem worked
 // by hand in the comments) and the physical-validity rules of Validate.
 #include "edl/dyn/mass_properties.hpp"
-#include "test_util.hpp"
+#include "edl/test_util.hpp"
 
 #include <gtest/gtest.h>
 

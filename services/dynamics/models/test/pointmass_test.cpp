@@ -8,6 +8,8 @@
 #include "edl/dyn/pointmass.hpp"
 
 #include <gtest/gtest.h>
+
+#include "edl/test_util.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -27,16 +29,7 @@ constexpr double kMarsGm = 4.282837e13;   // NSSDC
 constexpr double kMarsR = 3389.5e3;       // NSSDC mean radius
 constexpr double kMarsW = 7.088218e-5;    // NSSDC rotation rate
 
-// Message of the std::invalid_argument thrown by f, or "" if none.
-template <class F>
-std::string InvalidArgumentMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using edl::test::InvalidArgumentMessage;
 
 std::string WriteTempFile(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /

@@ -6,7 +6,7 @@
 // ch. 4), thruster torque r x F, attached-body kinematics v = v_R + w x r.
 // Mars constants: NSSDC Mars Fact Sheet.
 #include "edl/dyn/vehicle.hpp"
-#include "test_util.hpp"
+#include "edl/test_util.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "edl/instruments/terrain_view.hpp"
+#include "edl/test_util.hpp"
 #include "edl/terrain/sampled_generator.hpp"
 #include "edl/terrain/synthetic_terrain.hpp"
 #include "edl/terrain/sphere_terrain.hpp"
@@ -334,12 +335,7 @@ TEST(ReceivedTerrainView, LastPatchStagedForASlotWinsAndCountsOneSwitch) {
 }
 
 std::string StageError(ReceivedTerrainView& v, ViewPatch p) {
-  try {
-    v.Stage(5, std::move(p));
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+  return test::InvalidArgumentMessage([&] { v.Stage(5, std::move(p)); });
 }
 
 TEST(ReceivedTerrainViewOffNominal, MalformedPatchesAreRefusedNamingTheSlot) {

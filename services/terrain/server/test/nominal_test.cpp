@@ -10,6 +10,7 @@
 #include <string>
 
 #include "edl/terrain/nominal.hpp"
+#include "edl/test_util.hpp"
 #include "edl/terrain/oracle.hpp"
 
 namespace edl::terrain {
@@ -97,12 +98,7 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 }
 
 std::string ReadError(const std::string& path) {
-  try {
-    ReadNominalTrajectory(path, 7.088218e-5);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::ThrownMessage<std::runtime_error>([&] { ReadNominalTrajectory(path, 7.088218e-5); });
 }
 
 const char kHeader[] = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,lat_deg,lon_deg,yaw_deg,pitch_deg,roll_deg\n";
