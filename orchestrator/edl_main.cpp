@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <ctime>
@@ -13,7 +15,13 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/file.h>
 #include <sys/mman.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -51,33 +59,52 @@ std::string UtcStamp() {
 // Starts exe with args, its output to out_file. With a wrapper (the words of
 // `edl run --launch SERVICE=WRAPPER`, e.g. {"ssh", "hostb"} or {"ip", "netns",
 // "exec", "nsb"}), runs WRAPPER exe args instead, found on PATH.
+// keep_fds stay open in the child (the domain lease and the output-folder
+// lock: a process of the run holds them for as long as it lives; the
+// orchestrator's heartbeat socket). blocked: signals the child starts with
+// blocked, so one sent before it installs its handling stays pending instead
+// of killing it (SIGUSR1 for the orchestrator).
+struct SpawnSpec {
+  std::vector<std::string> wrapper;
+  std::vector<int> keep_fds;
+  std::vector<int> blocked;
+};
+
 pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& out_file,
-            const std::vector<std::string>& wrapper = {}) {
+            const SpawnSpec& spec = {}) {
+  // Everything the child needs is built before fork: after it, only
+  // async-signal-safe calls.
+  std::vector<char*> argv;
+  for (const auto& w : spec.wrapper) argv.push_back(const_cast<char*>(w.c_str()));
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  sigset_t mask;
+  sigemptyset(&mask);
+  for (int sig : spec.blocked) sigaddset(&mask, sig);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: its own output file, default signal dispositions, exec.
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    FILE* f = std::fopen(out_file.c_str(), "w");
-    if (f != nullptr) {
-      ::dup2(fileno(f), 1);
-      ::dup2(fileno(f), 2);
+    sigprocmask(SIG_SETMASK, &mask, nullptr);
+    for (int fd : spec.keep_fds) ::fcntl(fd, F_SETFD, 0);
+    const int f = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (f >= 0) {
+      ::dup2(f, 1);
+      ::dup2(f, 2);
+      ::close(f);
     }
-    std::vector<char*> argv;
-    for (const auto& w : wrapper) argv.push_back(const_cast<char*>(w.c_str()));
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (wrapper.empty()) {
+    if (spec.wrapper.empty()) {
       ::execv(exe.c_str(), argv.data());
     } else {
-      ::execvp(wrapper.front().c_str(), argv.data());
+      ::execvp(spec.wrapper.front().c_str(), argv.data());
     }
-    std::fprintf(stderr, "cannot execute %s\n", wrapper.empty() ? exe.c_str() : wrapper.front().c_str());
+    const char* what = spec.wrapper.empty() ? exe.c_str() : spec.wrapper.front().c_str();
+    [[maybe_unused]] ssize_t n = ::write(2, "cannot execute ", 15);
+    n = ::write(2, what, std::strlen(what));
+    n = ::write(2, "\n", 1);
     ::_exit(127);
   }
   return pid;
@@ -97,35 +124,132 @@ std::string DescribeExit(int status) {
   return "ended";
 }
 
+// Prints the summary's timeline and result; 0 if the run ended ok. A
+// missing or unreadable summary is said on stderr (exit 1), never a crash.
 int PrintSummary(const fs::path& out) {
   const fs::path p = out / "summary.json";
   if (!fs::exists(p)) {
-    std::cerr << "edl: no summary was written (" << p << ")\n";
+    std::cerr << "edl: no summary was written (" << p.string() << ")\n";
     return 1;
   }
   nlohmann::json j;
-  std::ifstream(p) >> j;
-  std::cout << "event timeline:\n";
-  for (const auto& e : j["events"]) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "  %10.3f s  ", e["t_s"].get<double>());
-    std::cout << buf << e["source"].get<std::string>() << ": " << e["name"].get<std::string>();
-    const std::string d = e["detail"].get<std::string>();
-    if (!d.empty()) std::cout << " (" << d << ")";
-    std::cout << "\n";
+  try {
+    std::ifstream in(p);
+    j = nlohmann::json::parse(in);
+    std::ostringstream text;
+    text << "event timeline:\n";
+    for (const auto& e : j.value("events", nlohmann::json::array())) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "  %10.3f s  ", e.value("t_s", 0.0));
+      text << buf << e.value("source", std::string()) << ": " << e.value("name", std::string());
+      const std::string d = e.value("detail", std::string());
+      if (!d.empty()) text << " (" << d << ")";
+      text << "\n";
+    }
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "steps %llu, simulated %.3f s in %.3f s wall, overruns %llu\n",
+                  static_cast<unsigned long long>(j.value("steps", std::uint64_t{0})), j.value("simulated_s", 0.0),
+                  j.value("wall_s", 0.0), static_cast<unsigned long long>(j.value("overruns", std::uint64_t{0})));
+    text << buf;
+    if (j.contains("peak_deceleration_g")) {
+      std::snprintf(buf, sizeof buf, "peak deceleration %.2f g at %.2f s, peak dynamic pressure %.1f Pa at %.2f s\n",
+                    j.value("peak_deceleration_g", 0.0), j.value("peak_deceleration_t_s", 0.0),
+                    j.value("peak_dynamic_pressure_pa", 0.0), j.value("peak_dynamic_pressure_t_s", 0.0));
+      text << buf;
+    }
+    const std::string status = j.value("status", std::string("unknown"));
+    text << "status: " << status;
+    if (status != "ok") text << ": " << j.value("error", std::string());
+    text << "\noutputs: " << out.string() << "\n";
+    std::cout << text.str();
+    std::cout.flush();
+    return status == "ok" ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "edl: the summary " << p.string() << " is unreadable: " << e.what() << "\n";
+    return 1;
   }
-  std::printf("steps %llu, simulated %.3f s in %.3f s wall, overruns %llu\n",
-              static_cast<unsigned long long>(j["steps"].get<std::uint64_t>()), j["simulated_s"].get<double>(),
-              j["wall_s"].get<double>(), static_cast<unsigned long long>(j["overruns"].get<std::uint64_t>()));
-  std::printf("peak deceleration %.2f g at %.2f s, peak dynamic pressure %.1f Pa at %.2f s\n",
-              j["peak_deceleration_g"].get<double>(), j["peak_deceleration_t_s"].get<double>(),
-              j["peak_dynamic_pressure_pa"].get<double>(), j["peak_dynamic_pressure_t_s"].get<double>());
-  const std::string status = j["status"].get<std::string>();
-  std::cout << "status: " << status;
-  if (status != "ok") std::cout << ": " << j["error"].get<std::string>();
-  std::cout << "\noutputs: " << out.string() << "\n";
-  std::cout.flush();
-  return status == "ok" ? 0 : 1;
+}
+
+// Lines of a file (empty if it cannot be read).
+std::vector<std::string> ReadLines(const fs::path& p) {
+  std::vector<std::string> out;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// The summary `edl run` writes itself when the orchestrator wrote none (it
+// was killed, or stopped answering and was killed): the status, the reason,
+// the services' exits, and what is on disk (the completed steps of the first
+// body's telemetry, the events). Returns false and says why on stderr if it
+// cannot be written either (a full disk).
+bool WriteSupervisorSummary(const fs::path& out, const std::string& run_id, int domain, const std::string& reason,
+                            double wall_s, const std::vector<std::pair<std::string, std::string>>& exits,
+                            const std::string& first_body) {
+  nlohmann::json j;
+  j["run_id"] = run_id;
+  j["domain_id"] = domain;
+  j["status"] = "error";
+  j["error"] = reason;
+  j["end_reason"] = "";
+  j["written_by"] = "edl run (the orchestrator wrote no summary)";
+  j["wall_s"] = wall_s;
+  j["overruns"] = 0;
+  const auto rows = ReadLines(out / "telemetry" / (first_body + ".csv"));
+  std::uint64_t steps = rows.size() > 1 ? rows.size() - 1 : 0;
+  double t_last = 0.0;
+  if (steps > 0) {
+    // A last row cut short by the kill is not a completed step.
+    const std::string& last = rows.back();
+    if (std::count(last.begin(), last.end(), ',') != std::count(rows.front().begin(), rows.front().end(), ',')) --steps;
+    if (steps > 0) t_last = std::atof(rows[steps].c_str());
+  }
+  j["steps"] = steps;
+  j["simulated_s"] = t_last;
+  nlohmann::json ev = nlohmann::json::array();
+  const auto events = ReadLines(out / "events.csv");
+  for (std::size_t i = 1; i < events.size(); ++i) {
+    // step,t_s,source,name,"detail"
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (char c : events[i]) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) { f.push_back(cur); cur.clear(); }
+      else cur += c;
+    }
+    f.push_back(cur);
+    if (f.size() < 5) continue;
+    ev.push_back({{"step", std::strtoull(f[0].c_str(), nullptr, 10)}, {"t_s", std::atof(f[1].c_str())},
+                  {"source", f[2]}, {"name", f[3]}, {"detail", f[4]}});
+  }
+  ev.push_back({{"step", steps}, {"t_s", t_last}, {"source", "edl"}, {"name", "run_end"}, {"detail", reason}});
+  j["events"] = ev;
+  nlohmann::json svc = nlohmann::json::array();
+  for (const auto& [name, how] : exits) svc.push_back({{"name", name}, {"exit", how}});
+  j["services"] = svc;
+  const fs::path path = out / "summary.json";
+  const fs::path tmp = out / "summary.json.edl";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+    f.flush();
+    if (!f) {
+      std::cerr << "edl: cannot write " << tmp.string() << " (" << std::strerror(errno) << "); the run ended in error: "
+                << reason << "\n";
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::cerr << "edl: cannot write " << path.string() << " (" << ec.message() << "); the run ended in error: " << reason
+              << "\n";
+    return false;
+  }
+  return true;
 }
 
 struct RunArgs {
@@ -192,6 +316,10 @@ int RunScenario(const RunArgs& a) {
   }
   const std::string run_id = params.name + "-" + UtcStamp() + "-" + std::to_string(::getpid());
   const fs::path out = a.out.empty() ? fs::path("runs") / run_id : fs::path(a.out);
+  // The output folder is the run's while it runs: a second run given the
+  // same --out is refused instead of overwriting it (the lock, like the
+  // domain's, passes to every process of the run).
+  int out_lock = -1;
   {
     std::error_code ec;
     fs::create_directories(out / "logs", ec);
@@ -200,11 +328,30 @@ int RunScenario(const RunArgs& a) {
                 << "\n";
       return 2;
     }
+    out_lock = ::open(out.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (out_lock < 0 || ::flock(out_lock, LOCK_EX | LOCK_NB) != 0) {
+      std::cerr << "edl: the output folder '" << out.string() << "' is in use by another run (choose another --out)\n";
+      return 2;
+    }
     fs::remove(out / "summary.json", ec);
+    fs::remove(out / "summary.json.tmp", ec);
     fs::remove(out / "lost", ec);
   }
+  // Shared-memory segments of runs that ended without removing them (a
+  // process group killed with SIGKILL): nobody holds their lock any more.
+  for (const std::string& seg : edl::terrain::SweepStaleSegments(std::chrono::seconds(5))) {
+    std::cerr << "edl: removed the stale shared-memory segment " << seg << " (its run has ended)\n";
+  }
   const std::string resolved = edl::config::Emit(doc);
-  { std::ofstream(out / "scenario.yaml") << "# resolved from " << a.scenario << "\n" << resolved; }
+  {
+    std::ofstream f(out / "scenario.yaml");
+    f << "# resolved from " << a.scenario << "\n" << resolved;
+    f.flush();
+    if (!f) {
+      std::cerr << "edl: cannot write " << (out / "scenario.yaml").string() << ": " << std::strerror(errno) << "\n";
+      return 1;
+    }
+  }
   std::cout << "edl: run " << run_id << " on DDS domain " << lease->id() << " ("
             << (a.single_process ? "single process" : "six processes") << "), outputs in " << out.string() << std::endl;
 
@@ -276,11 +423,22 @@ int RunScenario(const RunArgs& a) {
 
   // Multi-process: five services and the orchestrator, supervised here.
   const fs::path bin = edl::ExecutableDir();
+  const auto wall0 = std::chrono::steady_clock::now();
   std::map<pid_t, std::string> children;
+  std::vector<std::pair<std::string, std::string>> exits;  // name, how it ended
   const std::vector<std::string> common = {"--domain", std::to_string(lease->id()), "--run-id", run_id,
                                            "--startup-timeout", std::to_string(params.startup_timeout_s)};
+  // The heartbeat: the orchestrator sends a byte on it at least every 100 ms
+  // while it works; silence for kHeartbeatTimeout means it is stopped or hung.
+  int hb[2] = {-1, -1};
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, hb) != 0) {
+    std::cerr << "edl: socketpair: " << std::strerror(errno) << "\n";
+    return 1;
+  }
   pid_t orch_pid = -1;
   try {
+    SpawnSpec svc;
+    svc.keep_fds = {lease->fd(), out_lock};
     for (edl::Service s : edl::kSteppedServices) {
       const std::string name(edl::ServiceName(s));
       std::vector<std::string> args = common;
@@ -289,54 +447,105 @@ int RunScenario(const RunArgs& a) {
       args.push_back("--out");
       args.push_back(out.string());
       const auto w = launch.find(name);
-      children[Spawn((bin / ("edl-" + name)).string(), args, (out / "logs" / (name + ".out")).string(),
-                     w == launch.end() ? std::vector<std::string>{} : w->second)] = name;
+      svc.wrapper = w == launch.end() ? std::vector<std::string>{} : w->second;
+      children[Spawn((bin / ("edl-" + name)).string(), args, (out / "logs" / (name + ".out")).string(), svc)] = name;
     }
     std::vector<std::string> oargs = {"--domain", std::to_string(lease->id()), "--run-id", run_id,
                                       "--out", out.string(), "--scenario", (out / "scenario.yaml").string(),
-                                      "--log", (out / "logs" / "orchestrator.log").string()};
+                                      "--log", (out / "logs" / "orchestrator.log").string(),
+                                      "--heartbeat-fd", std::to_string(hb[1]),
+                                      "--supervisor-pid", std::to_string(::getpid())};
     if (a.rate >= 0) {
+      // Shortest text that reads back as the same double (std::to_string
+      // would print 1e-9 as 0.000000, i.e. unpaced).
+      char buf[40];
+      const auto r = std::to_chars(buf, buf + sizeof buf, a.rate);
       oargs.push_back("--rate");
-      oargs.push_back(std::to_string(a.rate));
+      oargs.push_back(std::string(buf, r.ptr));
     }
-    orch_pid = Spawn((bin / "edl-orchestrator").string(), oargs, (out / "logs" / "orchestrator.out").string());
+    SpawnSpec orch;
+    orch.keep_fds = {lease->fd(), out_lock, hb[1]};
+    orch.blocked = {SIGUSR1, SIGINT, SIGTERM};
+    orch_pid = Spawn((bin / "edl-orchestrator").string(), oargs, (out / "logs" / "orchestrator.out").string(), orch);
   } catch (const std::exception& e) {
     std::cerr << "edl: " << e.what() << "\n";
     for (auto& [pid, n] : children) ::kill(pid, SIGKILL);
     return 1;
   }
+  ::close(hb[1]);
+  ::fcntl(hb[0], F_SETFL, O_NONBLOCK);
+  constexpr auto kHeartbeatTimeout = std::chrono::seconds(5);
+  constexpr auto kStopGrace = std::chrono::seconds(5);  // after SIGTERM to the orchestrator
+  auto last_beat = std::chrono::steady_clock::now();
+  std::string supervisor_error;  // why edl ended the orchestrator itself
+  int orch_status = 0;
   bool orch_running = true;
-  bool forwarded_interrupt = false;
+  std::optional<std::chrono::steady_clock::time_point> termed_at;
   while (orch_running) {
     int st = 0;
     const pid_t pid = ::waitpid(-1, &st, WNOHANG);
     if (pid == orch_pid) {
       orch_running = false;
-    } else if (pid > 0) {
+      orch_status = st;
+      continue;
+    }
+    if (pid > 0) {
       const std::string name = children[pid];
       children.erase(pid);
-      std::ofstream(out / "lost", std::ios::app) << name << " process " << pid << " " << DescribeExit(st) << "\n";
+      exits.emplace_back(name, DescribeExit(st));
+      std::ofstream lost(out / "lost", std::ios::app);
+      lost << name << " process " << pid << " " << DescribeExit(st) << "\n";
+      lost.flush();
+      if (!lost) std::cerr << "edl: cannot write " << (out / "lost").string() << ": " << std::strerror(errno) << "\n";
+      std::cerr << "edl: service " << name << " (pid " << pid << ") ended: " << DescribeExit(st) << "\n";
       ::kill(orch_pid, SIGUSR1);
-    } else {
-      if (g_interrupted && !forwarded_interrupt) {
-        ::kill(orch_pid, SIGTERM);
-        forwarded_interrupt = true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    // Heartbeats (and the orchestrator's end: the socket closes).
+    pollfd pfd{hb[0], POLLIN, 0};
+    if (::poll(&pfd, 1, 10) > 0) {
+      char buf[256];
+      while (::read(hb[0], buf, sizeof buf) > 0) last_beat = std::chrono::steady_clock::now();
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (g_interrupted && !termed_at) {
+      ::kill(orch_pid, SIGTERM);
+      termed_at = now;
+    }
+    const bool silent = now - last_beat > kHeartbeatTimeout;
+    const bool deaf = termed_at && now - *termed_at > kStopGrace;
+    if ((silent || deaf) && supervisor_error.empty()) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    silent ? "the orchestrator (pid %d) stopped answering: no heartbeat for %.1f s; edl killed it"
+                           : "the orchestrator (pid %d) did not end within %.1f s of SIGTERM; edl killed it",
+                    static_cast<int>(orch_pid),
+                    std::chrono::duration<double>(silent ? now - last_beat : now - *termed_at).count());
+      supervisor_error = buf;
+      std::cerr << "edl: " << supervisor_error << "\n";
+      ::kill(orch_pid, SIGKILL);
     }
   }
-  // Services exit on RUN_STOP/RUN_ABORT; give them 3 s, then insist.
+  ::close(hb[0]);
+  // Services exit on RUN_STOP/RUN_ABORT or when they lose the orchestrator;
+  // give them 3 s, then SIGTERM, then SIGKILL (a stopped process too).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   bool termed = false;
   while (!children.empty()) {
     int st = 0;
     const pid_t pid = ::waitpid(-1, &st, WNOHANG);
     if (pid > 0) {
-      children.erase(pid);
+      if (auto it = children.find(pid); it != children.end()) {
+        exits.emplace_back(it->second, DescribeExit(st));
+        children.erase(it);
+      }
       continue;
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      for (auto& [p, n] : children) ::kill(p, termed ? SIGKILL : SIGTERM);
+      for (auto& [p, n] : children) {
+        std::cerr << "edl: service " << n << " (pid " << p << ") did not exit; sending " << (termed ? "SIGKILL" : "SIGTERM") << "\n";
+        ::kill(p, termed ? SIGKILL : SIGTERM);
+      }
       if (termed) break;
       termed = true;
       std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -346,6 +555,23 @@ int RunScenario(const RunArgs& a) {
   while (::waitpid(-1, nullptr, WNOHANG) > 0) {
   }
   RemoveRunSegments(run_id);
+  // Every outcome has a summary: the orchestrator's, or ours when it wrote
+  // none (killed, stopped, or it could not write).
+  if (!fs::exists(out / "summary.json")) {
+    std::string reason = supervisor_error;
+    if (reason.empty()) {
+      reason = "the orchestrator (pid " + std::to_string(orch_pid) + ") ended with " + DescribeExit(orch_status) +
+               " and wrote no summary (see " + (out / "logs" / "orchestrator.out").string() + ")";
+    }
+    std::error_code ec;
+    fs::remove(out / "summary.json.tmp", ec);
+    exits.emplace_back("orchestrator", DescribeExit(orch_status));
+    if (!WriteSupervisorSummary(out, run_id, lease->id(), reason,
+                                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(), exits,
+                                params.bodies.empty() ? std::string() : params.bodies.front().name)) {
+      return 1;
+    }
+  }
   return PrintSummary(out);
 }
 
@@ -374,7 +600,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints and exits 0; every usage error (a range, an unknown
+    // option, a missing argument) exits 2, as docs/ say.
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
   }
   if (*run) return RunScenario(ra);
   try {

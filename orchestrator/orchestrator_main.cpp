@@ -5,7 +5,9 @@
 #include <fstream>
 #include <pthread.h>
 #include <sstream>
+#include <sys/prctl.h>
 #include <thread>
+#include <unistd.h>
 
 #include "orchestrator.hpp"
 
@@ -19,11 +21,20 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_file, "resolved scenario YAML (as written by edl run)")->required()->check(CLI::ExistingFile);
   app.add_option("--rate", opt.rate, "pace at this multiple of real time (0 = as fast as possible)");
   app.add_option("--log", opt.log_file, "log file");
+  app.add_option("--heartbeat-fd", opt.heartbeat_fd,
+                 "descriptor of a stream socket to the supervising edl run (heartbeats; set by edl run)");
+  pid_t supervisor = 0;
+  app.add_option("--supervisor-pid", supervisor,
+                 "pid of the supervising edl run: when it ends the run ends with an error (set by edl run)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
   }
+  // SIGTERM when the supervisor dies (also by kill -9); if it died before
+  // this line, getppid() already tells.
+  if (supervisor > 0) ::prctl(PR_SET_PDEATHSIG, SIGTERM);
   std::ifstream in(scenario_file);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -42,7 +53,11 @@ int main(int argc, char** argv) {
     while (!done) {
       timespec ts{0, 50'000'000};
       const int sig = sigtimedwait(&set, nullptr, &ts);
-      if (sig == SIGINT || sig == SIGTERM) orch.RequestStop();
+      if (supervisor > 0 && ::getppid() != supervisor) {
+        orch.RequestStop("the supervising edl run (pid " + std::to_string(supervisor) + ") ended");
+      } else if (sig == SIGINT || sig == SIGTERM) {
+        orch.RequestStop();
+      }
       if (sig == SIGUSR1) {
         // `edl run` saw a service process exit: it lists them in <out>/lost.
         std::ifstream lost(opt.out_dir + "/lost");

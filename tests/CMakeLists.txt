@@ -39,3 +39,9 @@ set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}"
 # multicast route; root): bit-exact, on a clean link and with datagram loss.
 add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_patch_netns.sh)
 set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+# Runs that nothing on the host can break (issue 19): each case reproduces one
+# defect of the adversarial pass (tests/faults.sh says which).
+foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sameout slowrate)
+  add_test(NAME fault_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh ${c})
+  set_tests_properties(fault_${c} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
+endforeach()

@@ -47,12 +47,38 @@ void LossListener::on_participant_discovery(fdds::DomainParticipant* /*participa
                                             eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
   const std::string name = info.info.m_participantName.to_string();
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
-    lost_.push_back(name);
-  } else if (info.status == Status::DISCOVERED_PARTICIPANT) {
-    discovered_.push_back(name);
+  const auto& ud = info.info.m_userData.data_vec();
+  const bool ours = run_id_.empty() || std::string(ud.begin(), ud.end()) == run_id_;
+  std::function<void()> wake;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      if (ours) {
+        lost_.push_back(name);
+        wake = on_lost_;
+      } else {
+        ++foreign_lost_;
+      }
+    } else if (info.status == Status::DISCOVERED_PARTICIPANT && ours) {
+      discovered_.push_back(name);
+    }
   }
+  if (wake) wake();
+}
+
+bool LossListener::HasLost() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !lost_.empty();
+}
+
+void LossListener::SetOnLost(std::function<void()> f) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  on_lost_ = std::move(f);
+}
+
+std::uint64_t LossListener::foreign_lost() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return foreign_lost_;
 }
 
 std::vector<std::string> LossListener::TakeLost() {
@@ -67,7 +93,8 @@ std::vector<std::string> LossListener::Discovered() {
   return discovered_;
 }
 
-Participant::Participant(int domain_id, const std::string& name) : domain_id_(domain_id), name_(name) {
+Participant::Participant(int domain_id, const std::string& name, const std::string& run_id)
+    : domain_id_(domain_id), name_(name), listener_(run_id) {
   if (domain_id < 0 || domain_id > kMaxDomainId) {
     throw DdsError("domain id " + std::to_string(domain_id) + " out of range 0.." +
                    std::to_string(kMaxDomainId));
@@ -79,6 +106,9 @@ Participant::Participant(int domain_id, const std::string& name) : domain_id_(do
     throw DdsError("QoS profile edl_participant missing from " + QosProfilePath());
   }
   qos.name(name);
+  // The run id in the user data: peers tell a participant of their run from
+  // a stranger on the same domain (LossListener).
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(run_id.begin(), run_id.end()));
   // EDL_DDS_INTERFACE: the IPv4 address of this host's lab interface. The
   // participant then uses UDPv4 on that interface only (discovery included,
   // multicast out of it) instead of loopback: the profile for services on
@@ -131,10 +161,14 @@ fdds::Topic* Participant::GetTopic(const std::string& topic_name, fdds::TopicDat
   return topic;
 }
 
-Waiter::Waiter() { waitset_.attach_condition(guard_); }
+Waiter::Waiter() {
+  waitset_.attach_condition(guard_);
+  waitset_.attach_condition(notify_);
+}
 
 Waiter::~Waiter() {
   for (auto* c : conditions_) waitset_.detach_condition(*c);
+  waitset_.detach_condition(notify_);
   waitset_.detach_condition(guard_);
 }
 
@@ -164,6 +198,7 @@ bool Waiter::WaitUntil(const std::function<bool()>& pred, std::chrono::steady_cl
     const eprosima::fastrtps::Duration_t timeout(static_cast<int32_t>(left / 1'000'000'000),
                                                  static_cast<uint32_t>(left % 1'000'000'000));
     waitset_.wait(active, timeout);
+    if (notify_.get_trigger_value()) notify_.set_trigger_value(false);
     for (fdds::Condition* c : active) {
       for (std::size_t i = 0; i < conditions_.size(); ++i) {
         if (conditions_[i] == c) drains_[i]();
@@ -174,6 +209,7 @@ bool Waiter::WaitUntil(const std::function<bool()>& pred, std::chrono::steady_cl
 }
 
 void Waiter::Wake() { guard_.set_trigger_value(true); }
+void Waiter::Notify() { notify_.set_trigger_value(true); }
 bool Waiter::woken() const { return guard_.get_trigger_value(); }
 void Waiter::ClearWake() { guard_.set_trigger_value(false); }
 

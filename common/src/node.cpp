@@ -20,8 +20,12 @@ constexpr auto kInputTimeout = std::chrono::seconds(30);
 ServiceNode::ServiceNode(Service service, NodeOptions options)
     : service_(service), options_(std::move(options)), clock_(std::make_shared<SimClock>()) {
   logger_ = MakeServiceLogger(std::string(ServiceName(service_)), options_.run_id, options_.log_file, clock_);
-  participant_ = std::make_unique<dds::Participant>(options_.domain_id, "edl-" + std::string(ServiceName(service_)));
+  participant_ = std::make_unique<dds::Participant>(options_.domain_id, "edl-" + std::string(ServiceName(service_)),
+                                                    options_.run_id);
   waiter_ = std::make_unique<dds::Waiter>();
+  // A lost participant of this run (the orchestrator's lease expired) is
+  // seen by the waiting thread at once, not at its next input timeout.
+  participant_->listener().SetOnLost([w = waiter_.get()] { w->Notify(); });
   status_writer_ = std::make_unique<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>>(
       *participant_, topics::kServiceStatus, qos::kConfigWriter);
   event_writer_ = std::make_unique<dds::Writer<msg::Event, msg::EventPubSubType>>(*participant_, topics::kEvent,
@@ -78,7 +82,9 @@ ServiceNode::ServiceNode(Service service, NodeOptions options)
   }
 }
 
-ServiceNode::~ServiceNode() = default;
+ServiceNode::~ServiceNode() {
+  if (participant_) participant_->listener().SetOnLost(nullptr);
+}
 
 void ServiceNode::RequestStop() {
   stop_requested_ = true;

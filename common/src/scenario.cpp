@@ -49,13 +49,27 @@ TimeParams ParseTime(const config::Node& root) {
   return t;
 }
 
+void RequireFileSafeName(const config::Node& node, const std::string& key, const std::string& value) {
+  if (value.empty()) node.FailKey(key, "must not be empty");
+  if (value.size() > 64) {
+    node.FailKey(key, "is " + std::to_string(value.size()) + " characters long; at most 64 (it becomes part of file names)");
+  }
+  if (value.front() == '.') node.FailKey(key, "'" + value + "' must not start with '.' (it becomes part of file names)");
+  for (char c : value) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    if (!ok) {
+      node.FailKey(key, "'" + value + "' may hold only letters, digits, '_', '-' and '.' (it becomes part of file names)");
+    }
+  }
+}
+
 std::vector<BodyInfo> ListBodies(const config::Node& root) {
   std::vector<BodyInfo> out;
   std::set<std::string> names;
   std::uint32_t id = 1;
   for (const config::Node& b : root.Child("vehicle").Sequence("bodies")) {
     const std::string name = b.String("name");
-    if (name.empty()) b.FailKey("name", "must not be empty");
+    RequireFileSafeName(b, "name", name);
     if (!names.insert(name).second) b.FailKey("name", "duplicate body name '" + name + "'");
     out.push_back({id++, name});
   }

@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/socket.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,12 +52,14 @@ void Num(std::string& line, double v) {
   line.append(buf, static_cast<std::size_t>(n > 0 ? n : 0));
 }
 
+// A CSV file whose every write is checked: a full disk or an I/O error
+// throws naming the file, so the run ends in error instead of "ok" with
+// truncated telemetry.
 class CsvFile {
  public:
-  CsvFile(const std::string& path, const std::string& header) : f_(std::fopen(path.c_str(), "w")) {
-    if (f_ == nullptr) throw std::runtime_error("cannot write " + path);
-    std::fputs(header.c_str(), f_);
-    std::fputc('\n', f_);
+  CsvFile(const std::string& path, const std::string& header) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+    if (f_ == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    Row(header);
   }
   ~CsvFile() {
     if (f_ != nullptr) std::fclose(f_);
@@ -61,14 +67,25 @@ class CsvFile {
   CsvFile(const CsvFile&) = delete;
   CsvFile& operator=(const CsvFile&) = delete;
   void Row(const std::string& line) {
-    std::fputs(line.c_str(), f_);
-    std::fputc('\n', f_);
+    if (std::fputs(line.c_str(), f_) == EOF || std::fputc('\n', f_) == EOF) Failed();
   }
-  void Flush() { std::fflush(f_); }
+  void Flush() {
+    if (std::fflush(f_) != 0 || std::ferror(f_) != 0) Failed();
+  }
 
  private:
+  [[noreturn]] void Failed() {
+    const int e = errno;
+    throw std::runtime_error("cannot write " + path_ + ": " + (e != 0 ? std::strerror(e) : "I/O error"));
+  }
+  std::string path_;
   std::FILE* f_;
 };
+
+// Space for summary.json taken when the run starts (posix_fallocate), so the
+// summary of a run that fills the disk with telemetry can still be written:
+// it goes into the reserved file, which is then cut to length and renamed.
+constexpr off_t kSummaryReserve = 64 * 1024;
 
 // One SCHED_IDLE thread per CPU that spins while the run is paced. The
 // scheduler runs a SCHED_IDLE thread only when nothing else wants the CPU and
@@ -120,6 +137,21 @@ struct Orchestrator::Impl {
   std::shared_ptr<spdlog::logger> log;
   std::unique_ptr<dds::Participant> participant;
   std::unique_ptr<dds::Waiter> waiter;
+  ~Impl() {
+    if (participant) participant->listener().SetOnLost(nullptr);
+    if (summary_fd >= 0) ::close(summary_fd);
+  }
+
+  // Tells the supervising `edl run` that the orchestrator is alive (at most
+  // one byte per 100 ms; a full or closed socket is not an error here).
+  void Beat() {
+    if (opt.heartbeat_fd < 0) return;
+    const auto now = Clock::now();
+    if (now - last_beat < std::chrono::milliseconds(100)) return;
+    last_beat = now;
+    const char b = 'b';
+    [[maybe_unused]] const ssize_t n = ::send(opt.heartbeat_fd, &b, 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+  }
 
   std::unique_ptr<dds::Writer<msg::Tick, msg::TickPubSubType>> tick_w;
   std::unique_ptr<dds::Writer<msg::RunControl, msg::RunControlPubSubType>> control_w;
@@ -160,6 +192,9 @@ struct Orchestrator::Impl {
   std::map<std::uint8_t, ServiceRecord> services;
 
   std::atomic<bool> stop{false};
+  std::string stop_reason;  // guarded by lost_mutex
+  Clock::time_point last_beat{};
+  int summary_fd{-1};       // the reserved summary.json.tmp
   std::mutex lost_mutex;
   std::vector<std::pair<std::string, std::string>> lost_reports;
 
@@ -199,8 +234,17 @@ struct Orchestrator::Impl {
     });
   }
 
+  bool HasLostReport() {
+    std::lock_guard<std::mutex> lock(lost_mutex);
+    return !lost_reports.empty();
+  }
+
   // A lost or failed service, or "" if all is well.
   std::string CheckHealth() {
+    {
+      std::lock_guard<std::mutex> lock(lost_mutex);
+      if (stop && !stop_reason.empty()) return stop_reason;
+    }
     for (const std::string& p : participant->listener().TakeLost()) {
       if (p.rfind("edl-", 0) == 0) return "lost service " + p.substr(4) + " (its DDS participant disappeared)";
     }
@@ -241,16 +285,29 @@ struct Orchestrator::Impl {
                                                   "t_s,valid,range_m,true_range_m,sigma_m"));
     }
     events_csv = std::make_unique<CsvFile>((fs::path(opt.out_dir) / "events.csv").string(), "step,t_s,source,name,detail");
+    ReserveSummary();
     effort_csv = std::make_unique<CsvFile>((fs::path(opt.out_dir) / "telemetry" / "dynamics_effort.csv").string(),
                                            "t_s,rhs_evals,internal_steps,rejected_steps");
+  }
+
+  void ReserveSummary() {
+    const std::string tmp = (fs::path(opt.out_dir) / "summary.json.tmp").string();
+    summary_fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (summary_fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    const int e = ::posix_fallocate(summary_fd, 0, kSummaryReserve);
+    if (e != 0 && e != EOPNOTSUPP && e != EINVAL) {
+      throw std::runtime_error("cannot reserve " + std::to_string(kSummaryReserve / 1024) + " KiB for summary.json in " +
+                               opt.out_dir + ": " + std::strerror(e));
+    }
   }
 
   void Setup() {
     config::Document doc = config::LoadText(opt.scenario_yaml, opt.scenario_path);
     params = ParseRunParams(config::RootOf(doc));
     if (opt.rate >= 0) params.rate = opt.rate;
-    participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator");
+    participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator", opt.run_id);
     waiter = std::make_unique<dds::Waiter>();
+    participant->listener().SetOnLost([w = waiter.get()] { w->Notify(); });
     tick_w = std::make_unique<dds::Writer<msg::Tick, msg::TickPubSubType>>(*participant, topics::kTick, qos::kStepWriter);
     control_w = std::make_unique<dds::Writer<msg::RunControl, msg::RunControlPubSubType>>(*participant, topics::kRunControl,
                                                                                         qos::kConfigWriter);
@@ -333,6 +390,7 @@ struct Orchestrator::Impl {
              (missing.empty() ? "orchestrator topics not matched (tick readers " + std::to_string(ticks_matched) + "/" + std::to_string(SubscriberCount(topics::kTick)) + ")" : missing));
         return false;
       }
+      Beat();
       waiter->WaitUntil([] { return false; }, Clock::now() + std::chrono::milliseconds(20));
     }
   }
@@ -351,7 +409,18 @@ struct Orchestrator::Impl {
     while (true) {
       // Wait in short slices so a lost service is noticed promptly.
       const auto slice = std::min(deadline, Clock::now() + std::chrono::milliseconds(50));
-      if (waiter->WaitUntil(pred, slice)) return true;
+      // A lost participant, a lost-service report or a stop request wakes the
+      // wait (Waiter::Notify) and is looked at at once.
+      bool trouble = false;
+      const bool done = waiter->WaitUntil(
+          [&] {
+            if (pred()) return true;
+            trouble = stop || participant->listener().HasLost() || HasLostReport();
+            return trouble;
+          },
+          slice);
+      if (done && !trouble) return true;
+      Beat();
       const std::string health = CheckHealth();
       if (!health.empty()) {
         Fail("step " + std::to_string(k) + ": " + health);
@@ -473,9 +542,21 @@ struct Orchestrator::Impl {
         dt = next_dt;
       }
       clock->Set(t);
+      Beat();
       if (params.rate > 0) {
-        const auto due = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(t) / params.rate));
-        std::this_thread::sleep_until(due);
+        const double due_ns = static_cast<double>(t) / params.rate;
+        const auto due = due_ns >= 9.2e18 ? Clock::time_point::max()
+                                          : wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(due_ns));
+        // In slices of at most 100 ms: a slow rate still beats and still
+        // honours a stop request.
+        while (Clock::now() < due && !stop) {
+          std::this_thread::sleep_until(std::min(due, Clock::now() + std::chrono::milliseconds(100)));
+          Beat();
+        }
+        if (stop) {
+          Fail("step " + std::to_string(k) + ": " + CheckHealth());
+          return;
+        }
       }
       msg::Tick tick;
       tick.run_id(opt.run_id);
@@ -667,9 +748,33 @@ struct Orchestrator::Impl {
     j["peak_dynamic_pressure_t_s"] = peak_q_t;
     const std::string path = (fs::path(opt.out_dir) / "summary.json").string();
     const std::string tmp = path + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
+    const std::string text = j.dump(2) + "\n";
+    if (summary_fd < 0) {
+      summary_fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (summary_fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    }
+    // Into the space reserved at start-up; every write checked, and the
+    // temporary file replaces summary.json only once it is complete.
+    std::size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t n = ::pwrite(summary_fd, text.data() + done, text.size() - done, static_cast<off_t>(done));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const std::string e = std::strerror(errno);
+        ::close(summary_fd);
+        summary_fd = -1;
+        ::unlink(tmp.c_str());
+        throw std::runtime_error("cannot write " + tmp + ": " + e);
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    const bool ok = ::ftruncate(summary_fd, static_cast<off_t>(text.size())) == 0 && ::fsync(summary_fd) == 0;
+    const std::string e = ok ? "" : std::strerror(errno);
+    const bool closed = ::close(summary_fd) == 0;
+    summary_fd = -1;
+    if (!ok || !closed) {
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp + ": " + (ok ? std::string("close failed") : e));
     }
     fs::rename(tmp, path);
   }
@@ -682,14 +787,21 @@ Orchestrator::Orchestrator(OrchestratorOptions options) : impl_(std::make_unique
 
 Orchestrator::~Orchestrator() = default;
 
-void Orchestrator::RequestStop() {
+void Orchestrator::RequestStop(const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->lost_mutex);
+    if (!impl_->stop && !reason.empty()) impl_->stop_reason = reason;
+  }
   impl_->stop = true;
   if (impl_->waiter) impl_->waiter->Wake();
 }
 
 void Orchestrator::ReportLost(const std::string& service, const std::string& detail) {
-  std::lock_guard<std::mutex> lock(impl_->lost_mutex);
-  impl_->lost_reports.emplace_back(service, detail);
+  {
+    std::lock_guard<std::mutex> lock(impl_->lost_mutex);
+    impl_->lost_reports.emplace_back(service, detail);
+  }
+  if (impl_->waiter) impl_->waiter->Notify();
 }
 
 int Orchestrator::Run() {
@@ -719,11 +831,18 @@ int Orchestrator::Run() {
         return true;
       }, Clock::now() + std::chrono::milliseconds(200));
     }
-    m.RecordPending();
-    m.FlushAll();
+    try {
+      m.RecordPending();
+      m.FlushAll();
+    } catch (const std::exception& e) {
+      m.Fail(e.what());
+    }
     m.WriteSummary(std::chrono::duration<double>(Clock::now() - wall0).count());
   } catch (const std::exception& e) {
     m.log->error("cannot write the summary: {}", e.what());
+    m.log->flush();
+    std::fprintf(stderr, "edl-orchestrator: cannot write the summary: %s (run %s: %s)\n", e.what(),
+                 m.status.c_str(), m.error.c_str());
     return 1;
   }
   m.log->info("run {}: {} after {} steps", m.status, m.end_reason.empty() ? m.error : m.end_reason, m.steps_done);

@@ -21,7 +21,11 @@ struct OrchestratorOptions {
   std::string scenario_path;
   double rate{-1.0};          // < 0: the scenario's run.rate
   std::string log_file;
-  // Services started by `edl run` (pid, name) for the summary when they never report.
+  // A stream socket to the supervising `edl run` (-1: none). The orchestrator
+  // sends a byte on it at least every 100 ms while it works (start-up, every
+  // step, every wait slice, pacing sleeps), so `edl` can tell a stopped or
+  // hung orchestrator from a slow step and kill it.
+  int heartbeat_fd{-1};
 };
 
 class Orchestrator {
@@ -30,7 +34,9 @@ class Orchestrator {
   ~Orchestrator();
   // Runs to the end; writes summary.json. Returns 0 if the run ended ok.
   int Run();
-  void RequestStop();
+  // Ends the run at the next step boundary with status error and `reason`
+  // ("interrupted (signal)" if empty). Thread-safe.
+  void RequestStop(const std::string& reason = {});
   // Tells the orchestrator that a service process is gone (from `edl run`,
   // which sees its children exit before any DDS lease expires).
   void ReportLost(const std::string& service, const std::string& detail);

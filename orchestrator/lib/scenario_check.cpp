@@ -13,6 +13,7 @@ namespace edl::orch {
 RunParams ParseRunParams(const config::Node& root) {
   RunParams p;
   p.name = root.String("name");
+  RequireFileSafeName(root, "name", p.name);
   root.String("description", "");
   p.seed = static_cast<std::uint64_t>(root.Integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   p.time = ParseTime(root);
@@ -50,7 +51,10 @@ RunParams ParseRunParams(const config::Node& root) {
   }
   end.Finish();
   if (auto inst = root.OptionalChild("instruments")) {
-    for (const config::Node& a : inst->OptionalSequence("altimeters")) p.altimeters.push_back(a.String("name"));
+    for (const config::Node& a : inst->OptionalSequence("altimeters")) {
+      p.altimeters.push_back(a.String("name"));
+      RequireFileSafeName(a, "name", p.altimeters.back());
+    }
   }
   if (auto out = root.OptionalChild("outputs")) {
     out->Finish();

@@ -50,24 +50,39 @@ inline constexpr int kMaxDomainId = 232;
 class Participant;
 
 // Records participants that disappear (lease expired or removed), by name.
+// With a run id, only participants of that run count (their user data holds
+// the run id, see Participant): a stranger on the domain that joins and leaves
+// is not a lost service of this run. Each recorded loss calls the wake-up
+// function (SetOnLost), so a thread waiting for step data sees it at once.
 class LossListener : public fdds::DomainParticipantListener {
  public:
+  explicit LossListener(std::string run_id = {}) : run_id_(std::move(run_id)) {}
   void on_participant_discovery(fdds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   std::vector<std::string> TakeLost();
+  bool HasLost();
   std::vector<std::string> Discovered();
+  // Called (on a DDS thread) after each recorded loss; nullptr to clear.
+  void SetOnLost(std::function<void()> f);
+  // Participants of other runs (or none) that were lost, ignored.
+  std::uint64_t foreign_lost();
 
  private:
+  std::string run_id_;
   std::mutex mutex_;
   std::vector<std::string> lost_;
   std::vector<std::string> discovered_;
+  std::function<void()> on_lost_;
+  std::uint64_t foreign_lost_{0};
 };
 
 // One DomainParticipant with its publisher and subscriber. Deletes every
 // entity it created on destruction.
 class Participant {
  public:
-  Participant(int domain_id, const std::string& name);
+  // run_id: written into the participant's user data, and the run whose
+  // lost participants the listener reports (empty: every participant).
+  Participant(int domain_id, const std::string& name, const std::string& run_id = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -260,10 +275,15 @@ class Waiter {
   void Wake();  // thread-safe
   bool woken() const;
   void ClearWake();
+  // Makes a waiting WaitUntil evaluate its predicate again (thread-safe; not
+  // sticky, unlike Wake): for facts learnt off the readers, such as a lost
+  // participant.
+  void Notify();
 
  private:
   fdds::WaitSet waitset_;
   fdds::GuardCondition guard_;
+  fdds::GuardCondition notify_;
   std::vector<fdds::StatusCondition*> conditions_;
   std::vector<std::function<std::size_t()>> drains_;
 };

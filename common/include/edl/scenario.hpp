@@ -51,6 +51,13 @@ struct BodyInfo {
 };
 // The bodies of `vehicle.bodies`, with ids 1..n in listed order (names only;
 // the dynamics parses the rest).
+// A name that becomes part of a file or folder name (the run name, body and
+// instrument names: runs/<name>-..., telemetry/<body>.csv): 1 to 64 of
+// [A-Za-z0-9_.-], not starting with '.', so it cannot leave the run folder
+// ("../x"), hide itself or break an exec with its length. Throws a
+// config::ConfigError on `node`'s `key` otherwise.
+void RequireFileSafeName(const config::Node& node, const std::string& key, const std::string& value);
+
 std::vector<BodyInfo> ListBodies(const config::Node& root);
 
 // Planet-relative kinematics of a point given its inertial state at time t.

@@ -1,11 +1,15 @@
 #include "edl/terrain/patch_buffer.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <ctime>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -76,6 +80,8 @@ PatchBufferWriter::PatchBufferWriter(std::string name, std::uint32_t slot_count,
   ::shm_unlink(name_.c_str());  // a stale segment of a crashed run of this id
   const int fd = ::shm_open(name_.c_str(), O_CREAT | O_EXCL | O_RDWR, 0600);
   if (fd < 0) throw std::runtime_error(Errno("shm_open " + name_));
+  // The lock says "a live writer owns this segment" (SweepStaleSegments).
+  ::flock(fd, LOCK_SH);
   if (::ftruncate(fd, static_cast<off_t>(size_)) != 0) {
     const std::string e = Errno("ftruncate " + name_);
     ::close(fd);
@@ -83,9 +89,11 @@ PatchBufferWriter::PatchBufferWriter(std::string name, std::uint32_t slot_count,
     throw std::runtime_error(e);
   }
   base_ = ::mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  ::close(fd);
+  lock_fd_ = fd;
   if (base_ == MAP_FAILED) {
     base_ = nullptr;
+    ::close(fd);
+    lock_fd_ = -1;
     ::shm_unlink(name_.c_str());
     throw std::runtime_error(Errno("mmap " + name_));
   }
@@ -102,6 +110,32 @@ PatchBufferWriter::PatchBufferWriter(std::string name, std::uint32_t slot_count,
 PatchBufferWriter::~PatchBufferWriter() {
   if (base_ != nullptr) ::munmap(base_, size_);
   ::shm_unlink(name_.c_str());
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+std::vector<std::string> SweepStaleSegments(std::chrono::seconds min_age) {
+  std::vector<std::string> removed;
+  DIR* d = ::opendir("/dev/shm");
+  if (d == nullptr) return removed;
+  const std::string prefix = "edl-terrain-";
+  const auto now = std::time(nullptr);
+  while (const dirent* e = ::readdir(d)) {
+    const std::string n = e->d_name;
+    if (n.rfind(prefix, 0) != 0) continue;
+    const std::string seg = "/" + n;
+    const int fd = ::shm_open(seg.c_str(), O_RDONLY | O_NOFOLLOW, 0);
+    if (fd < 0) continue;
+    struct stat st {};
+    const bool mine = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid();
+    const bool old = mine && now - st.st_ctime >= min_age.count();
+    if (old && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      if (::shm_unlink(seg.c_str()) == 0) removed.push_back(seg);
+    }
+    ::close(fd);
+  }
+  ::closedir(d);
+  std::sort(removed.begin(), removed.end());
+  return removed;
 }
 
 void PatchBufferWriter::Write(std::uint32_t slot, const Patch& patch, SlotRole role, std::uint32_t instrument,

@@ -17,13 +17,18 @@
 // a query sees depends on the step only, never on wall-clock timing.
 //
 // Segment name: "/edl-terrain-<run id>" (PatchSegmentName). The writer
-// creates (replacing a stale one) and unlinks it on destruction.
+// creates (replacing a stale one) and unlinks it on destruction, and holds a
+// shared flock on the segment for its life: a segment nobody holds a lock on
+// belongs to a run whose writer was killed (SIGKILL cannot be cleaned up
+// after), and SweepStaleSegments removes it.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "edl/terrain/patch.hpp"
 
@@ -54,6 +59,11 @@ struct SlotCopy {
 };
 
 std::string PatchSegmentName(const std::string& run_id);
+
+// Removes the patch segments of ended runs: "/edl-terrain-*" segments of this
+// user, older than min_age (a writer locks its segment right after creating
+// it), on which no process holds a lock. Returns the names removed.
+std::vector<std::string> SweepStaleSegments(std::chrono::seconds min_age);
 
 // Where a terrain server's uploads go: the shared-memory buffers below (one
 // host), or a transport the terrain node supplies (DDS samples, across
@@ -92,6 +102,7 @@ class PatchBufferWriter : public PatchSink {
   std::uint32_t slot_count_;
   std::uint32_t slot_floats_;
   std::size_t size_{0};
+  int lock_fd_{-1};  // the segment, flock(LOCK_SH) held for the writer's life
   void* base_{nullptr};
 };
 
