@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <ctime>
@@ -560,7 +561,7 @@ int RunScenario(const RunArgs& a) {
   if (!fs::exists(out / "summary.json")) {
     std::string reason = supervisor_error;
     if (reason.empty()) {
-      reason = "the orchestrator (pid " + std::to_string(orch_pid) + ") ended with " + DescribeExit(orch_status) +
+      reason = "the orchestrator (pid " + std::to_string(orch_pid) + ") ended (" + DescribeExit(orch_status) + ")" +
                " and wrote no summary (see " + (out / "logs" / "orchestrator.out").string() + ")";
     }
     std::error_code ec;
@@ -585,7 +586,16 @@ int main(int argc, char** argv) {
   run->add_option("scenario", ra.scenario, "scenario YAML file")->required();
   run->add_option("--out", ra.out, "output folder (default runs/<run id>)");
   run->add_option("--rate", ra.rate, "0 = as fast as possible, R = paced at R x real time (default: the scenario's run.rate)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double r = std::strtod(v.c_str(), &end);
+            if (end == v.c_str() || *end != '\0' || !std::isfinite(r) || r < 0) {
+              return "must be a finite number >= 0 (0 = as fast as possible), got '" + v + "'";
+            }
+            return std::string();
+          },
+          "RATE>=0"));
   run->add_flag("--single-process", ra.single_process, "host every node on threads of this process");
   run->add_option("--domain", ra.domain, "DDS domain id (default: a free one)")->check(CLI::Range(0, 232));
   run->add_option("--set", ra.overrides, "override a scenario value: key.path=value (repeatable)");

@@ -41,7 +41,7 @@ add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terra
 set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
 # Runs that nothing on the host can break (issue 19): each case reproduces one
 # defect of the adversarial pass (tests/faults.sh says which).
-foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sameout slowrate)
+foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sameout slowrate cli neighbour)
   add_test(NAME fault_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh ${c})
   set_tests_properties(fault_${c} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
 endforeach()

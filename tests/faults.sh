@@ -15,15 +15,18 @@
 #   shmsweep    kill -9 of the whole process group: the next run removes the segment
 #   sameout     two runs given the same --out: the second is refused
 #   slowrate    --rate 1e-9 is paced (not unpaced), and SIGINT still ends it
+#   cli         usage errors exit 2; names that would leave the run folder are refused
+#   neighbour   one run (paced) while other runs beside it are broken in every
+#               way above: it ends ok, byte-identical to the same run alone
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
 case_name="${1:?case}"
 short=(--set end.on=time --set end.time_s=40)
 long=(--set end.on=time --set end.time_s=200 --rate 10)
 
-# wait_rows DIR N: until DIR's entry_vehicle telemetry has N rows (20 s at most).
+# wait_rows DIR N: until DIR's entry_vehicle telemetry has N rows (60 s at most).
 wait_rows() {
-  for _ in $(seq 1 200); do
+  for _ in $(seq 1 600); do
     [[ -f "$1/telemetry/entry_vehicle.csv" ]] && (( $(wc -l < "$1/telemetry/entry_vehicle.csv") > $2 )) && return 0
     sleep 0.1
   done
@@ -237,6 +240,79 @@ slowrate)
   json "$(S "$WORK/a")" "j['error']" | grep -q "interrupted" || fail "error: $(json "$(S "$WORK/a")" "j['error']")"
   gone $pa 2
   pass "slowrate: paced at 1e-9, interrupted cleanly after $(json "$(S "$WORK/a")" "j['steps']") steps"
+  ;;
+cli)
+  expect2() {  # what, want regex, command...
+    local what=$1 want=$2; shift 2
+    local rc=0
+    "$@" > "$WORK/cli.txt" 2>&1 || rc=$?
+    [[ $rc == 2 ]] || { cat "$WORK/cli.txt"; fail "$what: exit code $rc, expected 2"; }
+    grep -Eq -- "$want" "$WORK/cli.txt" || { cat "$WORK/cli.txt"; fail "$what: message does not match '$want'"; }
+    echo "  $what: $(head -1 "$WORK/cli.txt")"
+  }
+  expect2 "domain out of range" "--domain: Value 999 not in range" "$BIN/edl" run scenarios/pathfinder.yaml --domain 999
+  expect2 "negative rate" "--rate: must be a finite number >= 0" "$BIN/edl" run scenarios/pathfinder.yaml --rate -1
+  expect2 "unknown option" "--frobnicate" "$BIN/edl" run scenarios/pathfinder.yaml --frobnicate
+  expect2 "no subcommand" "subcommand" "$BIN/edl"
+  expect2 "orchestrator range" "--domain" "$BIN/edl-orchestrator" --domain 999 --run-id x --out "$WORK" --scenario scenarios/pathfinder.yaml
+  expect2 "name escaping runs/" "name: '../../x' must not start with '.'" "$BIN/edl" run scenarios/pathfinder.yaml --set name=../../x
+  expect2 "name with a slash" "name: 'a/../../x' may hold only letters" "$BIN/edl" run scenarios/pathfinder.yaml --set name=a/../../x
+  expect2 "hidden name" "name: '.x' must not start with '.'" "$BIN/edl" validate scenarios/pathfinder.yaml --set name=.x
+  cp -r scenarios/data scenarios/pathfinder_sequence.yaml "$WORK/"
+  python3 -c "import sys; t=open(sys.argv[1]).read(); open(sys.argv[2],'w').write(t.replace('\nname: pathfinder\n', '\nname: ' + 'a'*200000 + '\n'))" \
+    scenarios/pathfinder.yaml "$WORK/long.yaml"
+  grep -q aaaaaaaa "$WORK/long.yaml" || fail "the long name was not written"
+  expect2 "200 KB name" "name: is 200000 characters long; at most 64" "$BIN/edl" run "$WORK/long.yaml"
+  expect2 "body name with a slash" "vehicle.bodies\[0\].name: 'a/b' may hold only" "$BIN/edl" validate scenarios/pathfinder.yaml --set "vehicle.bodies[0].name=a/b"
+  [[ ! -e x && ! -e ../x ]] || fail "a file named x appeared"
+  "$BIN/edl" --help > /dev/null || fail "--help does not exit 0"
+  pass "cli: usage errors exit 2, unsafe names refused"
+  ;;
+neighbour)
+  n_args=(--set end.on=time --set end.time_s=160)
+  "$BIN/edl" run scenarios/pathfinder.yaml "${n_args[@]}" --rate 2 --out "$WORK/n" > "$WORK/n.txt" 2>&1 &
+  pn=$!
+  wait_rows "$WORK/n" 10
+  dn=$(sed -n 's/.* on DDS domain \([0-9]*\) .*/\1/p' "$WORK/n.txt")
+  [[ -n $dn ]] || fail "no domain for the neighbour"
+  victim() {  # how
+    local how=$1 scen=scenarios/pathfinder.yaml extra=()
+    [[ $how == group9 ]] && scen=scenarios/pathfinder_terrain.yaml
+    [[ $how == exitnow ]] && extra=(--launch terrain=no_such_wrapper)
+    if [[ $how == group9 ]]; then
+      setsid "$BIN/edl" run "$scen" "${long[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
+    else
+      "$BIN/edl" run "$scen" "${long[@]}" "${extra[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
+    fi
+    local pv=$!
+    [[ $how == exitnow ]] || wait_rows "$WORK/v_$how" 30
+    case $how in
+      edl9) kill -9 $pv ;;
+      stop) kill -STOP "$(pid_of edl-orchestrator $pv)" ;;
+      orch9) kill -9 "$(pid_of edl-orchestrator $pv)" ;;
+      svc9) kill -9 "$(pid_of edl-dynamics $pv)" ;;
+      svcstop) kill -STOP "$(pid_of edl-environment $pv)" ;;
+      int) kill -INT $pv ;;
+      group9) kill -9 -- -$pv ;;
+    esac
+    wait $pv 2> /dev/null || true
+    gone $pv 10
+    echo "  victim $how: $(json "$WORK/v_$how/summary.json" "j['error']" 2> /dev/null || echo 'no summary (whole group killed)')"
+  }
+  for how in edl9 stop orch9 svc9 svcstop int group9 exitnow; do victim $how; done
+  # A stranger on the neighbour's own domain, and a malformed scenario.
+  "$BIN/edl-dynamics" --domain "$dn" --run-id stranger > /dev/null 2>&1 &
+  ps=$!
+  sleep 1; kill -9 $ps; wait $ps 2> /dev/null || true
+  "$BIN/edl" run scenarios/pathfinder.yaml --set 'vehicle.bodies[0].mass_kg=heavy' > /dev/null 2>&1 && fail "a malformed scenario ran"
+  kill -0 $pn 2> /dev/null || fail "the neighbour ended before the victims did: this case tests less than it says"
+  wait $pn || { cat "$WORK/n.txt"; fail "the neighbour failed: $(json "$WORK/n/summary.json" "j['error']")"; }
+  "$BIN/edl" run scenarios/pathfinder.yaml "${n_args[@]}" --out "$WORK/solo" > /dev/null 2>&1 || fail "solo run failed"
+  for f in "$WORK"/solo/telemetry/*.csv; do
+    cmp "$f" "$WORK/n/telemetry/$(basename "$f")" || fail "the neighbour's $(basename "$f") differs from a solo run"
+  done
+  cmp "$WORK/solo/events.csv" "$WORK/n/events.csv" || fail "the neighbour's events differ from a solo run"
+  pass "neighbour: ok and byte-identical to a solo run while 8 runs beside it were broken and a stranger visited its domain"
   ;;
 *) fail "unknown case $case_name" ;;
 esac

@@ -194,6 +194,7 @@ struct Orchestrator::Impl {
   std::atomic<bool> stop{false};
   std::string stop_reason;  // guarded by lost_mutex
   Clock::time_point last_beat{};
+  bool step_timed_out{false};
   int summary_fd{-1};       // the reserved summary.json.tmp
   std::mutex lost_mutex;
   std::vector<std::pair<std::string, std::string>> lost_reports;
@@ -429,6 +430,7 @@ struct Orchestrator::Impl {
       if (Clock::now() >= deadline) {
         Fail("step " + std::to_string(k) + ": timed out after " + std::to_string(params.step_timeout_s) +
              " s waiting for " + what);
+        step_timed_out = true;
         return false;
       }
     }
@@ -577,6 +579,9 @@ struct Orchestrator::Impl {
         return true;
       };
       if (!WaitStep(all_acked, k, "acknowledgements")) {
+        // After a timeout, which acknowledgements are missing says who is
+        // stuck; after a loss or a stop the reason says it all.
+        if (!step_timed_out) return;
         std::string missing;
         for (const auto& a : acks) {
           if (a->CountAt(k) > 0) continue;
