@@ -6,7 +6,8 @@
 #   orphans     kill -9 of `edl`: its domain stays held while its processes
 #               live; the orchestrator ends the run with a summary naming edl
 #   stranger    a participant of another run joins the domain and leaves
-#   stopped     kill -STOP of the orchestrator: edl kills it and writes the summary
+#   stopped     kill -STOP of the orchestrator (then SIGINT, SIGTERM to edl): edl
+#               kills it and writes the summary
 #   killorch    kill -9 of the orchestrator: a summary with a reason; the
 #               services notice the lost orchestrator themselves, within the lease
 #   diskfull    --out on a 200 KB tmpfs: status error naming the full disk, no crash
@@ -114,8 +115,9 @@ stopped)
   [[ -n $po ]] || fail "no orchestrator"
   t0=$(date +%s.%N)
   kill -STOP "$po"
+  # SIGINT and SIGTERM to edl cannot be forwarded to a stopped orchestrator.
+  sleep 0.5; kill -INT $pa; sleep 0.5; kill -TERM $pa
   rc=0
-  timeout 30 bash -c "wait $pa" 2> /dev/null || true
   for _ in $(seq 1 300); do kill -0 $pa 2> /dev/null || break; sleep 0.1; done
   kill -0 $pa 2> /dev/null && { kill -CONT "$po"; fail "edl still runs 30 s after its orchestrator was stopped"; }
   wait $pa || rc=$?
@@ -269,7 +271,7 @@ cli)
   pass "cli: usage errors exit 2, unsafe names refused"
   ;;
 neighbour)
-  n_args=(--set end.on=time --set end.time_s=160)
+  n_args=(--set end.on=time --set end.time_s=200)
   "$BIN/edl" run scenarios/pathfinder.yaml "${n_args[@]}" --rate 2 --out "$WORK/n" > "$WORK/n.txt" 2>&1 &
   pn=$!
   wait_rows "$WORK/n" 10
