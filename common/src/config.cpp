@@ -1,11 +1,14 @@
 #include "edl/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <fstream>
 #include <sstream>
 
 namespace edl::config {
@@ -24,74 +27,180 @@ std::string Location(const std::string& file, const YAML::Mark& m) {
   return lc.empty() ? file : file + ":" + lc;
 }
 
-YAML::Node ParseFile(const std::string& path) {
-  if (!fs::exists(path)) throw ConfigError(path + ": file not found");
-  try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(Location(path, e.mark) + ": YAML syntax error: " + e.msg);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read file");
-  }
-}
-
 std::string Join(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-void ResolveIncludes(YAML::Node node, const std::string& file, const std::string& path,
-                     SourceMap& sources, std::vector<std::string>& stack);
+std::string KindOf(const YAML::Node& n);
+
+// Records where each YAML document starts, to reject a second one (YAML::Load
+// would silently read the first and drop the rest).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// One YAML document from text; `origin` names it in errors.
+YAML::Node ParseText(const std::string& text, const std::string& origin) {
+  if (text.size() > LoadLimits::kMaxFileBytes) {
+    throw ConfigError(origin + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(LoadLimits::kMaxFileBytes) + " for a scenario file");
+  }
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts docs;
+    while (docs.starts.size() < 2 && parser.HandleNextDocument(docs)) {
+    }
+    if (docs.starts.size() > 1) {
+      throw ConfigError(Location(origin, docs.starts[1]) +
+                        ": a second YAML document (a scenario is one document; remove the '---' or '...')");
+    }
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(Location(origin, e.mark) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(Location(origin, e.mark) + ": YAML error: " + e.msg);
+  }
+}
+
+// Reads a scenario file: it must be a regular file (not a folder, a device
+// or a FIFO, which would never end or block) of at most kMaxFileBytes.
+std::string ReadScenarioFile(const std::string& path, const std::string& where) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(where + "file not found");
+  if (!fs::is_regular_file(st)) {
+    throw ConfigError(where + "not a regular file (" +
+                      (fs::is_directory(st) ? std::string("a directory") : std::string("a device, FIFO or socket")) +
+                      ")");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw ConfigError(where + "cannot read file");
+  if (size > LoadLimits::kMaxFileBytes) {
+    throw ConfigError(where + std::to_string(size) + " bytes, more than the limit of " +
+                      std::to_string(LoadLimits::kMaxFileBytes) + " for a scenario file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(where + "cannot read file");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size) || in.peek() != std::char_traits<char>::eof()) {
+    throw ConfigError(where + "the file changed while it was read");
+  }
+  return text;
+}
+
+// State of one load: provenance, includes open, and the budgets of LoadLimits.
+struct LoadContext {
+  explicit LoadContext(SourceMap& s, bool includes) : sources(s), includes_allowed(includes) {}
+  SourceMap& sources;
+  bool includes_allowed{true};
+  std::vector<std::string> include_stack;  // files being read, the main file first
+  std::size_t included_files{0};
+  std::size_t nodes{0};
+  std::vector<YAML::Node> open;  // maps and lists being walked (an alias back into one is a cycle)
+};
+
+void Walk(YAML::Node node, const std::string& file, const std::string& path, std::size_t depth,
+          LoadContext& ctx);
 
 YAML::Node LoadInclude(const YAML::Node& tagged, const std::string& file, const std::string& path,
-                       SourceMap& sources, std::vector<std::string>& stack) {
-  if (!tagged.IsScalar()) {
-    throw ConfigError(Location(file, tagged.Mark()) + ": " + path +
-                      ": !include takes a file name");
+                       std::size_t depth, LoadContext& ctx) {
+  const std::string where = Location(file, tagged.Mark()) + ": " + path + ": ";
+  if (!ctx.includes_allowed) {
+    throw ConfigError(where + "!include is not available here (only in a scenario file)");
   }
+  if (!tagged.IsScalar()) throw ConfigError(where + "!include takes a file name");
   fs::path target = tagged.Scalar();
   if (target.is_relative()) target = fs::path(file).parent_path() / target;
   const std::string target_s = target.lexically_normal().string();
-  if (!fs::exists(target)) {
-    throw ConfigError(Location(file, tagged.Mark()) + ": " + path + ": included file '" +
-                      tagged.Scalar() + "' not found (looked for " + target_s + ")");
+  std::error_code ec;
+  if (!fs::exists(target, ec)) {
+    throw ConfigError(where + "included file '" + tagged.Scalar() + "' not found (looked for " + target_s + ")");
   }
-  if (std::find(stack.begin(), stack.end(), target_s) != stack.end()) {
-    throw ConfigError(Location(file, tagged.Mark()) + ": " + path + ": include cycle through " +
-                      target_s);
+  if (std::find(ctx.include_stack.begin(), ctx.include_stack.end(), target_s) != ctx.include_stack.end()) {
+    throw ConfigError(where + "include cycle through " + target_s);
   }
-  YAML::Node loaded = ParseFile(target_s);
-  sources.file_of_prefix[path] = target_s;
-  stack.push_back(target_s);
-  ResolveIncludes(loaded, target_s, path, sources, stack);
-  stack.pop_back();
+  if (ctx.include_stack.size() > LoadLimits::kMaxIncludeDepth) {
+    throw ConfigError(where + "includes nested more than " + std::to_string(LoadLimits::kMaxIncludeDepth) +
+                      " deep");
+  }
+  if (++ctx.included_files > LoadLimits::kMaxIncludedFiles) {
+    throw ConfigError(where + "more than " + std::to_string(LoadLimits::kMaxIncludedFiles) +
+                      " includes in all");
+  }
+  YAML::Node loaded =
+      ParseText(ReadScenarioFile(target_s, where + "included file '" + tagged.Scalar() + "': "), target_s);
+  ctx.sources.file_of_prefix[path] = target_s;
+  ctx.include_stack.push_back(target_s);
+  Walk(loaded, target_s, path, depth, ctx);
+  ctx.include_stack.pop_back();
   return loaded;
 }
 
-void ResolveIncludes(YAML::Node node, const std::string& file, const std::string& path,
-                     SourceMap& sources, std::vector<std::string>& stack) {
+// Checks a parsed tree (scalar, unique keys; no alias into itself; the
+// budgets of LoadLimits) and inlines its includes.
+void Walk(YAML::Node node, const std::string& file, const std::string& path, std::size_t depth,
+          LoadContext& ctx) {
+  const auto fail = [&](const YAML::Mark& mark, const std::string& p, const std::string& what) {
+    throw ConfigError(Location(file, mark) + ": " + (p.empty() ? std::string() : p + ": ") + what);
+  };
+  if (++ctx.nodes > LoadLimits::kMaxNodes) {
+    fail(node.Mark(), path, "the scenario has more than " + std::to_string(LoadLimits::kMaxNodes) +
+                                " values with every alias expanded (an alias bomb?)");
+  }
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (depth >= LoadLimits::kMaxNesting) {
+    fail(node.Mark(), path, "maps and lists nested more than " + std::to_string(LoadLimits::kMaxNesting) + " deep");
+  }
+  for (const YAML::Node& o : ctx.open) {
+    if (o.is(node)) fail(node.Mark(), path, "an alias refers to a map or list that contains it");
+  }
+  ctx.open.push_back(node);
   if (node.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
     std::vector<std::pair<std::string, YAML::Node>> replace;
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
+      const YAML::Node& k = it->first;
+      if (!k.IsScalar()) {
+        fail(k.Mark(), path, "a key must be plain text, got " + KindOf(k) + " (complex keys are not supported)");
+      }
+      const std::string key = k.Scalar();
+      const std::string p = Join(path, key);
+      const auto [first, fresh] = seen.emplace(key, k.Mark());
+      if (!fresh) {
+        fail(k.Mark(), p, "duplicate key (first at " + MarkText(first->second) + ")");
+      }
       YAML::Node value = it->second;
       if (value.Tag() == "!include") {
-        replace.emplace_back(key, LoadInclude(value, file, Join(path, key), sources, stack));
+        replace.emplace_back(key, LoadInclude(value, file, p, depth + 1, ctx));
       } else {
-        ResolveIncludes(value, file, Join(path, key), sources, stack);
+        Walk(value, file, p, depth + 1, ctx);
       }
     }
     for (auto& [k, v] : replace) node[k] = v;
-  } else if (node.IsSequence()) {
+  } else {
     for (std::size_t i = 0; i < node.size(); ++i) {
       const std::string p = path + "[" + std::to_string(i) + "]";
       YAML::Node value = node[i];
       if (value.Tag() == "!include") {
-        node[i] = LoadInclude(value, file, p, sources, stack);
+        node[i] = LoadInclude(value, file, p, depth + 1, ctx);
       } else {
-        ResolveIncludes(value, file, p, sources, stack);
+        Walk(value, file, p, depth + 1, ctx);
       }
     }
   }
+  ctx.open.pop_back();
 }
 
 std::size_t EditDistance(const std::string& a, const std::string& b) {
@@ -145,10 +254,11 @@ Document LoadFile(const std::string& path) {
   doc.main_file = path;
   auto sources = std::make_shared<SourceMap>();
   sources->file_of_prefix[""] = path;
-  doc.root = ParseFile(path);
+  doc.root = ParseText(ReadScenarioFile(path, path + ": "), path);
   if (!doc.root.IsMap()) throw ConfigError(path + ": a scenario must be a YAML map at the top level");
-  std::vector<std::string> stack{fs::path(path).lexically_normal().string()};
-  ResolveIncludes(doc.root, path, "", *sources, stack);
+  LoadContext ctx(*sources, true);
+  ctx.include_stack.push_back(fs::path(path).lexically_normal().string());
+  Walk(doc.root, path, "", 0, ctx);
   doc.sources = sources;
   return doc;
 }
@@ -158,12 +268,10 @@ Document LoadText(const std::string& text, const std::string& origin) {
   doc.main_file = origin;
   auto sources = std::make_shared<SourceMap>();
   sources->file_of_prefix[""] = origin;
-  try {
-    doc.root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(Location(origin, e.mark) + ": YAML syntax error: " + e.msg);
-  }
+  doc.root = ParseText(text, origin);
   if (!doc.root.IsMap()) throw ConfigError(origin + ": a scenario must be a YAML map at the top level");
+  LoadContext ctx(*sources, false);
+  Walk(doc.root, origin, "", 0, ctx);
   doc.sources = sources;
   return doc;
 }
@@ -176,45 +284,56 @@ void ApplyOverrides(Document& doc, const std::vector<std::string>& overrides) {
       throw ConfigError("--set " + ov + ": expected key.path=value");
     }
     const std::string path = ov.substr(0, eq);
-    const std::string value_text = ov.substr(eq + 1);
+    const std::string origin = "--set " + ov;
+    // The value: one YAML document with LoadText's checks (no includes).
     YAML::Node value;
-    try {
-      value = YAML::Load(value_text);
-    } catch (const YAML::ParserException& e) {
-      throw ConfigError("--set " + ov + ": value is not valid YAML: " + e.msg);
+    {
+      SourceMap value_sources;
+      LoadContext ctx(value_sources, false);
+      try {
+        value = ParseText(ov.substr(eq + 1), origin);
+        Walk(value, origin, "", 0, ctx);
+      } catch (const ConfigError& e) {
+        const std::string what = e.what();
+        throw ConfigError(origin + ": value is not valid YAML" +
+                          (what.size() > origin.size() ? what.substr(origin.size()) : std::string()));
+      }
     }
-    // Walk the path: tokens are keys or [index].
+    // Walk the path: tokens are keys or [index]; the last token assigns.
     YAML::Node cur = doc.root;
     std::size_t i = 0;
     std::string walked;
-    std::vector<std::function<void(YAML::Node)>> setters;
+    const auto here = [&] { return walked.empty() ? std::string("the scenario") : walked; };
     while (i < path.size()) {
       if (path[i] == '[') {
         const auto close = path.find(']', i);
-        if (close == std::string::npos) throw ConfigError("--set " + ov + ": unclosed '['");
+        if (close == std::string::npos) throw ConfigError(origin + ": unclosed '['");
         const std::string idx_text = path.substr(i + 1, close - i - 1);
-        char* end = nullptr;
-        const long idx = std::strtol(idx_text.c_str(), &end, 10);
-        if (idx_text.empty() || *end != '\0' || idx < 0) {
-          throw ConfigError("--set " + ov + ": bad index '" + idx_text + "'");
-        }
-        if (!cur.IsSequence() || static_cast<std::size_t>(idx) >= cur.size()) {
-          throw ConfigError("--set " + ov + ": " + (walked.empty() ? "the scenario" : walked) +
-                            " has no element [" + idx_text + "]");
+        const bool digits = !idx_text.empty() && idx_text.size() <= 9 &&
+                            std::all_of(idx_text.begin(), idx_text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        if (!digits) throw ConfigError(origin + ": bad index '" + idx_text + "'");
+        const auto idx = static_cast<std::size_t>(std::stoul(idx_text));
+        if (!cur.IsSequence() || idx >= cur.size()) {
+          throw ConfigError(origin + ": " + here() + " has no element [" + idx_text + "]" +
+                            (cur.IsSequence() ? " (it has " + std::to_string(cur.size()) + ")" : " (not a list)"));
         }
         walked += "[" + idx_text + "]";
-        cur.reset(cur[static_cast<std::size_t>(idx)]);
         i = close + 1;
-        if (i < path.size() && path[i] == '.') ++i;
+        if (i >= path.size()) {
+          cur[idx] = value;
+        } else {
+          if (path[i] == '.') ++i;
+          if (i >= path.size()) throw ConfigError(origin + ": empty key in path");
+          YAML::Node next = cur[idx];
+          cur.reset(next);
+        }
       } else {
         std::size_t j = i;
         while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
         const std::string key = path.substr(i, j - i);
-        if (key.empty()) throw ConfigError("--set " + ov + ": empty key in path");
+        if (key.empty()) throw ConfigError(origin + ": empty key in path");
         const bool last = j >= path.size();
-        if (!cur.IsMap() && !cur.IsNull()) {
-          throw ConfigError("--set " + ov + ": " + walked + " is not a map");
-        }
+        if (!cur.IsMap() && !cur.IsNull()) throw ConfigError(origin + ": " + here() + " is not a map");
         walked = Join(walked, key);
         if (last) {
           cur[key] = value;
@@ -224,10 +343,14 @@ void ApplyOverrides(Document& doc, const std::vector<std::string>& overrides) {
           cur.reset(next);
         }
         i = j;
-        if (i < path.size() && path[i] == '.') ++i;
+        if (i < path.size() && path[i] == '.') {
+          ++i;
+          if (i >= path.size()) throw ConfigError(origin + ": empty key in path");
+        }
       }
     }
-    sources->file_of_prefix[walked] = "--set " + ov;
+    // Only the subtree replaced comes from the command line.
+    sources->file_of_prefix[walked] = origin;
   }
   doc.sources = sources;
 }
@@ -322,10 +445,13 @@ double Node::AsNumber(Range range) const {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end == s.c_str() || *end != '\0' || errno == ERANGE) {
-    Fail("expected a number, got '" + s + "'");
+  if (s.empty() || end == s.c_str() || *end != '\0') Fail("expected a number, got '" + s + "'");
+  // Non-finite values (inf, nan, or a number beyond the range of a double
+  // such as 1e309) are never accepted; an underflow (1e-400) reads as the
+  // nearest double, as a compiler reads it.
+  if (!std::isfinite(v) || (errno == ERANGE && std::fabs(v) > 1.0)) {
+    Fail("expected a finite number, got '" + s + "'");
   }
-  if (!std::isfinite(v)) Fail("expected a finite number, got '" + s + "'");
   if (v < range.min || (range.min_exclusive && v == range.min)) {
     Fail(std::string("must be ") + (range.min_exclusive ? "> " : ">= ") + FormatNumber(range.min) +
          " (got " + s + ")");

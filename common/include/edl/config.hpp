@@ -44,13 +44,41 @@ struct Document {
   std::string main_file;
 };
 
+// Limits on what a scenario may make the loader do. A scenario past one of
+// them is an error naming the file and line where it was crossed; without
+// them a file of a few hundred bytes can take minutes of CPU or all memory
+// (an alias bomb), or never end (an include of /dev/zero).
+struct LoadLimits {
+  // [bytes] of one YAML file (scenarios are a few kB; the data tables they
+  // name are read by their own readers, not by this loader).
+  static constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;
+  // Nested includes (a file that includes a file that ...), the main file excluded.
+  static constexpr std::size_t kMaxIncludeDepth = 16;
+  // Files included in all, counting every use of a file.
+  static constexpr std::size_t kMaxIncludedFiles = 256;
+  // Nodes of the whole resolved tree, each alias counted again at every use
+  // (the scenarios in scenarios/ have under 1,000).
+  static constexpr std::size_t kMaxNodes = 200'000;
+  // Maps and lists inside each other (the scenarios nest 8 deep).
+  static constexpr std::size_t kMaxNesting = 64;
+};
+
 // Parses a file and inlines its includes. Throws ConfigError (syntax error,
-// missing include, include cycle) naming file and line.
+// missing include, include cycle, an include of something not a regular file,
+// a non-scalar or duplicate key, a second YAML document, an alias that
+// contains itself, a LoadLimits exceeded) naming file and line.
 Document LoadFile(const std::string& path);
-// Parses text (e.g. a scenario received over DDS); `origin` names it in errors.
+// Parses text (e.g. a scenario received over DDS); `origin` names it in
+// errors. The same checks as LoadFile; `!include` is an error (text has no
+// folder to resolve it against; a resolved scenario has none left).
 Document LoadText(const std::string& text, const std::string& origin);
 // Applies "a.b[2].c=value" overrides; values are parsed as YAML scalars or
-// flow collections. Throws ConfigError on a malformed override.
+// flow collections (with LoadText's checks). A path may end in a key or an
+// index ("l[2]=..." replaces the element, which must exist). The overridden
+// subtree is named "--set a.b=..." in errors and its relative file names
+// resolve against the working directory (where the command line was
+// written); everything else keeps its file. Throws ConfigError on a
+// malformed override.
 void ApplyOverrides(Document& doc, const std::vector<std::string>& overrides);
 // The resolved document as YAML text (includes inlined, overrides applied).
 std::string Emit(const Document& doc);
