@@ -548,6 +548,8 @@ std::string Node::File(const std::string& key) const {
     c.Fail("file '" + written + "' not found (looked for " + abs.string() + ")");
   }
   if (fs::is_directory(abs)) c.Fail("'" + written + "' is a directory, expected a file");
+  // A device or FIFO (/dev/zero, /dev/stdin) would never end or block its reader.
+  if (!fs::is_regular_file(abs, ec)) c.Fail("'" + written + "' is not a regular file (a device, FIFO or socket)");
   // Rewrite the tree to the absolute path so the resolved scenario sent to
   // services (maybe on other hosts, other working directories) is unambiguous.
   c.node_ = abs.string();

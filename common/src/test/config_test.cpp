@@ -296,3 +296,11 @@ TEST(ConfigNominal, OverridesKeepRelativeFilesResolvingAgainstTheirFile) {
             std::string::npos)
       << err;
 }
+
+TEST(ConfigOffNominal, FileValueThatIsADeviceIsAnError) {
+  // A data table named as /dev/zero was read for ever by the table's reader.
+  auto doc = edl::config::LoadText("table: /dev/zero\n", "s.yaml");
+  const auto root = edl::config::RootOf(doc);
+  const std::string err = ErrorOf([&] { root.File("table"); });
+  EXPECT_NE(err.find("s.yaml:1:8: table: '/dev/zero' is not a regular file"), std::string::npos) << err;
+}
