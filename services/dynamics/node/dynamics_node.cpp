@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <sstream>
 
 #include "edl/aero/aero_config.hpp"
 
@@ -49,8 +50,19 @@ InitialState ParseInitialState(const config::Node& s, const PlanetParams& planet
   if (s.Has("radius_km")) {
     in.form = InitialState::Form::kEntry;
     in.radius = s.Number("radius_km", config::kPositive) * 1e3;
-    if (in.radius <= planet.SurfaceRadius() * 0.5) s.FailKey("radius_km", "is inside the planet");
     in.lat = s.Number("lat_deg", {-90.0, 90.0}) * kDegToRad;
+    // The reference surface (sphere, or ellipsoid at this planet-centred
+    // latitude): an entry state at or below it starts underground, where the
+    // models have no answer (it used to fail at step 0, "v_air_B is not finite").
+    const double a = planet.SurfaceRadius(), b = a * (1.0 - planet.Flattening());
+    const double surface = a * b / std::hypot(b * std::cos(in.lat), a * std::sin(in.lat));
+    if (!(in.radius > surface)) {
+      std::ostringstream os;
+      os.precision(10);
+      os << "is inside the planet: " << in.radius * 1e-3 << " km, the reference surface at latitude "
+         << in.lat * kRadToDeg << " deg is at " << surface * 1e-3 << " km (an entry state must be above it)";
+      s.FailKey("radius_km", os.str());
+    }
     in.lon = s.Number("lon_deg", {-360.0, 360.0}) * kDegToRad;
     in.speed = s.Number("speed_mps", config::kNonNegative);
     in.fpa = s.Number("fpa_deg", {-90.0, 90.0}) * kDegToRad;

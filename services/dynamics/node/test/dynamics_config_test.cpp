@@ -518,6 +518,23 @@ TEST(DynamicsConfigOffNominal, EntryRadiusInsideThePlanet) {
   ExpectError(t, LineOf(t, "radius_km: 1000"), "vehicle.bodies[0].initial_state.radius_km", "inside the planet");
 }
 
+// Issue 19: a radius above half the planet's but below its surface validated
+// and failed at step 0 ("v_air_B is not finite").
+TEST(DynamicsConfigOffNominal, EntryRadiusJustBelowTheSurface) {
+  for (const char* radius : {"3389.4", "3389.5"}) {  // the default Mars sphere: 3389.5 km
+    SCOPED_TRACE(radius);
+    const std::string line = std::string("        radius_km: ") + radius + "\n";
+    const std::string t = Replace(kBase, "        alt_m: 50000\n        v_ned_mps: [100, 50, 10]\n",
+                                  line + "        speed_mps: 5000\n        fpa_deg: -10\n        azimuth_deg: 0\n");
+    ExpectError(t, LineOf(t, std::string("radius_km: ") + radius), "vehicle.bodies[0].initial_state.radius_km",
+                "the reference surface at latitude 10 deg is at 3389.5 km");
+  }
+  const std::string above = Replace(kBase, "        alt_m: 50000\n        v_ned_mps: [100, 50, 10]\n",
+                                    "        radius_km: 3389.6\n        speed_mps: 5000\n        fpa_deg: -10\n"
+                                    "        azimuth_deg: 0\n");
+  EXPECT_NO_THROW(Parse(above));
+}
+
 TEST(DynamicsConfigOffNominal, FiniteInputsGivingAnOverflowingStart) {
   // Each value passes its own check; the state or composite it gives does not.
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"v_ned_mps: [100, 50, 10]", "v_ned_mps: [1e308, 1e308, 0]"},
