@@ -193,7 +193,7 @@ EsriAsciiDem::EsriAsciiDem(EsriAsciiDemConfig config) : config_(std::move(config
       ncols = static_cast<std::size_t>(h.ncols.value);
       nrows = static_cast<std::size_t>(h.nrows.value);
       // Grow with the data actually read: a lying header cannot force a huge allocation.
-      grid_.values.reserve(std::min<std::size_t>(ncols * nrows, std::size_t{1} << 20));
+      grid_.values.reserve(std::min<std::size_t>(ncols * nrows, std::size_t{1} << 16));
     }
     if (rows_read == nrows) {
       Fail(path, lineno, "extra data after the " + std::to_string(nrows) + " rows declared by nrows");
@@ -202,11 +202,18 @@ EsriAsciiDem::EsriAsciiDem(EsriAsciiDemConfig config) : config_(std::move(config
       Fail(path, lineno, "data row " + std::to_string(rows_read + 1) + " has " + std::to_string(tok.size()) +
                              " values, expected ncols = " + std::to_string(ncols));
     }
-    for (const std::string_view t : tok) {
+    for (std::size_t col = 0; col < tok.size(); ++col) {
+      const std::string_view t = tok[col];
       double v = 0.0;
       if (!ParseDouble(t, v)) {
         Fail(path, lineno, "non-numeric value '" + std::string(t) + "' in data row " +
                                std::to_string(rows_read + 1));
+      }
+      const bool nodata = h.nodata.line != 0 && v == h.nodata.value;
+      if (!nodata && std::abs(v) > kMaxDemHeight) {
+        Fail(path, lineno, "data row " + std::to_string(rows_read + 1) + ", column " + std::to_string(col + 1) +
+                               ": height " + std::string(t) + " m is more than 100 km from the reference radius "
+                               "(no planetary surface is; wrong units, or a fill value not declared as NODATA_value?)");
       }
       grid_.values.push_back(v);
     }

@@ -153,12 +153,22 @@ GdalDem::GdalDem(GdalDemConfig config) : config_(std::move(config)) {
   const double scale = GDALGetRasterScale(band, &has_scale);
   const double offset = GDALGetRasterOffset(band, &has_offset);
   const bool rescale = (has_scale != 0 && scale != 1.0) || (has_offset != 0 && offset != 0.0);
-  for (float& v : values_) {
-    if (!std::isfinite(v) || (has_nodata != 0 && v == nodata_f)) {
+  for (std::size_t i = 0; i < values_.size(); ++i) {
+    float& v = values_[i];
+    // NaN is a float raster's own "no data"; an infinity or a height beyond
+    // kMaxDemHeight (after scale and offset) is no surface at all.
+    if (std::isnan(v) || (has_nodata != 0 && v == nodata_f)) {
       v = std::numeric_limits<float>::quiet_NaN();
-    } else if (rescale) {
-      v = static_cast<float>(static_cast<double>(v) * (has_scale != 0 ? scale : 1.0) + (has_offset != 0 ? offset : 0.0));
+      continue;
     }
+    const double h = rescale ? static_cast<double>(v) * (has_scale != 0 ? scale : 1.0) + (has_offset != 0 ? offset : 0.0)
+                             : static_cast<double>(v);
+    if (!(std::abs(h) <= kMaxDemHeight)) {
+      Fail(path, "row " + std::to_string(i / cols_) + ", column " + std::to_string(i % cols_) + " (from 0, top left): height " +
+                     std::to_string(h) + " m is more than 100 km from the reference radius (no planetary surface is; "
+                     "wrong units or scale, or a fill value not declared as nodata?)");
+    }
+    v = static_cast<float>(h);
   }
   describe_ = "GdalDem(" + path + ", " + std::to_string(cols_) + " x " + std::to_string(rows_) + ", " + georef + ")";
 }

@@ -12,11 +12,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "edl/terrain/esri_ascii_dem.hpp"
+#include "edl/test_util.hpp"
 #include "edl/terrain/gdal_dem.hpp"
 #include "edl/terrain/reference_surface.hpp"
 #include "edl/terrain/synthetic_terrain.hpp"
@@ -143,6 +145,28 @@ TEST(GdalDem, GeoTiffRoundTrip) {
       EXPECT_NEAR(p.At(r, c), Plane(lat * kRadToDeg, lon * kRadToDeg), 2e-4);
     }
   }
+  fs::remove_all(dir);
+}
+
+// Issue 19: absurd heights (an infinity, 200 km) are refused naming the
+// sample, not loaded as terrain the vehicle touches down on at step 0.
+TEST(GdalDemOffNominal, AbsurdHeightNamesRowAndColumn) {
+  const fs::path dir = TempDir();
+  for (const float bad : {std::numeric_limits<float>::infinity(), -2e5f, 3.4e38f}) {
+    const std::string path = (dir / "absurd.tif").string();
+    GeoTiffGrid g = PlaneGrid();
+    g.values[3 * g.cols + 7] = bad;
+    WriteGeoTiff(path, g);
+    const std::string err = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(path)); });
+    EXPECT_NE(err.find(path + ": row 3, column 7 (from 0, top left): height "), std::string::npos) << bad << ": " << err;
+    EXPECT_NE(err.find("m is more than 100 km from the reference radius"), std::string::npos) << err;
+  }
+  // NaN stays "no data", as in any float raster.
+  const std::string path = (dir / "nan.tif").string();
+  GeoTiffGrid g = PlaneGrid();
+  g.values[3 * g.cols + 7] = std::numeric_limits<float>::quiet_NaN();
+  WriteGeoTiff(path, g);
+  EXPECT_TRUE(std::isnan(GdalDem(Cfg(path)).At(3, 7)));
   fs::remove_all(dir);
 }
 

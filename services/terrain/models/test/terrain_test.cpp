@@ -280,6 +280,21 @@ TEST(EsriAsciiDem, OffNominal_NonNumericDataValue) {
   ExpectFileError(WriteText("b.asc", kGoodHeader + "1 2 3\n1 2 3\n1 2 3e\n"), 8, "non-numeric value '3e'");
 }
 
+// Issue 19: a height of 1e300 loaded, and the run touched down at step 0.
+TEST(EsriAsciiDem, OffNominal_AbsurdHeightNamesRowAndColumn) {
+  ExpectFileError(WriteText("a.asc", kGoodHeader + "1 2 3\n1 2 1e300\n1 2 3\n"), 7,
+                  "data row 2, column 3: height 1e300 m is more than 100 km from the reference radius");
+  ExpectFileError(WriteText("b.asc", kGoodHeader + "-100001 2 3\n1 2 3\n1 2 3\n"), 6,
+                  "data row 1, column 1: height -100001 m");
+  // The bound itself and a declared NODATA_value beyond it are accepted.
+  EXPECT_NO_THROW(EsriAsciiDem(EsriAsciiDemConfig{
+      WriteText("c.asc", kGoodHeader + "100000 2 3\n1 -100000 3\n1 2 3\n"), kR}));
+  EXPECT_NO_THROW(EsriAsciiDem(EsriAsciiDemConfig{
+      WriteText("d.asc", "ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -3.4e38\n"
+                         "-3.4e38 2 3\n1 2 3\n1 2 3\n"),
+      kR}));
+}
+
 TEST(EsriAsciiDem, OffNominal_WrongNumberOfValuesInRow) {
   ExpectFileError(WriteText("a.asc", kGoodHeader + "1 2 3\n1 2 3\n1 2\n"), 8, "has 2 values, expected ncols = 3");
   ExpectFileError(WriteText("b.asc", kGoodHeader + "1 2 3 4\n1 2 3\n1 2 3\n"), 6, "has 4 values");

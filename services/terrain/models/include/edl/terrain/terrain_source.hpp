@@ -29,6 +29,13 @@ class TerrainSource {
   virtual std::string Describe() const = 0;
 };
 
+// [m] The largest |height| a DEM sample may have about its reference radius.
+// No planetary surface comes near it (Olympus Mons rises 22 km above the Mars
+// datum, the Hellas floor lies 8 km below it; Everest is 8.8 km), so a DEM
+// value beyond it is a unit error (km as mm), a corrupt file or a fill value
+// not declared as nodata, and the readers refuse it, naming the sample.
+inline constexpr double kMaxDemHeight = 100e3;
+
 // The answer returned when a source has nothing to say.
 TerrainAnswer InvalidAnswer();
 
