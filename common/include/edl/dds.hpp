@@ -17,6 +17,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastcdr/exceptions/Exception.h>
 
 #include "edl/topics.hpp"
 
@@ -93,12 +94,30 @@ class Participant {
   std::map<std::string, fdds::TypeSupport> types_;
 };
 
+// The fastddsgen type support with a deserialize that never throws. The
+// generated deserialize catches only NotEnoughMemoryException, so one
+// malformed sample from the network (a bad encapsulation, a boolean that is
+// neither 0 nor 1) threw BadParamException out of DataReader::take on the
+// node's thread and ended the process (found by fuzz/messages_fuzz.cpp). A
+// sample that does not deserialize is refused; Fast DDS drops it.
+template <class PubSub>
+class CheckedType final : public PubSub {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSub::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 // Typed writer. PubSub is the fastddsgen <T>PubSubType.
 template <class T, class PubSub>
 class Writer {
  public:
   Writer(Participant& p, const std::string& topic, const std::string& profile) : p_(&p), topic_(topic) {
-    fdds::Topic* t = p.GetTopic(topic, new PubSub());
+    fdds::Topic* t = p.GetTopic(topic, new CheckedType<PubSub>());
     writer_ = p.publisher()->create_datawriter_with_profile(t, profile);
     if (writer_ == nullptr) {
       throw DdsError("cannot create writer for topic " + topic + " with QoS profile " + profile);
@@ -140,7 +159,7 @@ template <class T, class PubSub>
 class Reader {
  public:
   Reader(Participant& p, const std::string& topic, const std::string& profile) : p_(&p), topic_(topic) {
-    fdds::Topic* t = p.GetTopic(topic, new PubSub());
+    fdds::Topic* t = p.GetTopic(topic, new CheckedType<PubSub>());
     reader_ = p.subscriber()->create_datareader_with_profile(t, profile);
     if (reader_ == nullptr) {
       throw DdsError("cannot create reader for topic " + topic + " with QoS profile " + profile);
