@@ -55,3 +55,8 @@ add_subdirectory(services/statemachine)
 add_subdirectory(orchestrator)
 add_subdirectory(tests)
 add_subdirectory(bench)
+# libFuzzer targets (clang only): cmake --preset fuzz.
+option(EDL_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang; the fuzz preset)" OFF)
+if(EDL_FUZZ)
+  add_subdirectory(fuzz)
+endif()

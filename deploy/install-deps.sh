@@ -7,6 +7,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
+  # libFuzzer targets (fuzz/, the `fuzz` preset, ctest -R fuzz): clang and its runtime
+  clang-14 libclang-rt-14-dev
   # DDS: Fast DDS 2.9, Fast CDR, the IDL code generator (a Java program; needs cpp for includes)
   libfastrtps-dev libfastcdr-dev fastddsgen cpp default-jre-headless
   # numerics and configuration

@@ -39,3 +39,11 @@ set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}"
 # multicast route; root): bit-exact, on a clean link and with datagram loss.
 add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_patch_netns.sh)
 set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+# The libFuzzer targets (fuzz/): built with clang in their own folder, each run
+# for 25 s from its seed corpus (about 2 minutes of fuzzing; the first build
+# from a clean clone takes longer, hence the timeout). Not in the fuzz build itself.
+if(NOT EDL_FUZZ)
+  add_test(NAME fuzz_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh)
+  set_tests_properties(fuzz_smoke PROPERTIES ENVIRONMENT "${EDL_TEST_ENV};EDL_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz-build"
+    LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3600)
+endif()

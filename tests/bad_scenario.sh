@@ -77,3 +77,52 @@ for bad in "--launch navigation=ssh" "--launch instruments=" "--launch instrumen
   [[ ! -e "$WORK/launch_out" ]] || fail "'$bad': an output folder was created"
 done
 pass "bad --launch entries: exit 2 naming --launch, no output folder"
+# Issue 19: hostile scenario input through `edl validate` fails in bounded
+# time with exit 2 and one message naming file, line and key (or the --set).
+validate_fails() {  # name, expected message regex, edl validate arguments...
+  local name=$1 want=$2
+  shift 2
+  local rc=0
+  timeout 60 "$BIN/edl" validate "$@" > "$WORK/$name.log" 2>&1 || rc=$?
+  [[ $rc == 2 ]] || { cat "$WORK/$name.log"; fail "$name: edl validate exit code $rc, expected 2"; }
+  grep -Eq "$want" "$WORK/$name.log" || { cat "$WORK/$name.log"; fail "$name: message does not match '$want'"; }
+  pass "$name: $(cat "$WORK/$name.log")"
+}
+# --set of an indexed element assigns (it was ignored with exit 0); a missing one is an error.
+validate_fails set_index_garbage "--set vehicle.bodies\[2\]=garbage: vehicle.bodies\[2\]: expected a map of keys, got 'garbage'" \
+  scenarios/pathfinder.yaml --set 'vehicle.bodies[2]=garbage'
+validate_fails set_index_missing "--set vehicle.bodies\[3\]=x: vehicle.bodies has no element \[3\] \(it has 3\)" \
+  scenarios/pathfinder.yaml --set 'vehicle.bodies[3]=x'
+validate_fails set_infinite_gm "--set planet.gm_m3ps2=1e309: planet.gm_m3ps2: expected a finite number, got '1e309'" \
+  scenarios/pathfinder.yaml --set planet.gm_m3ps2=1e309
+# An override inside bodies[0] leaves its relative data files resolving against the scenario, from any directory.
+(cd "$WORK" && "$BIN/edl" validate "$SRC/scenarios/pathfinder.yaml" --set 'vehicle.bodies[0].mass_kg=150' > "$WORK/set_key.log" 2>&1) ||
+  { cat "$WORK/set_key.log"; fail "an override of vehicle.bodies[0].mass_kg broke the scenario"; }
+pass "set_key: $(cat "$WORK/set_key.log")"
+mkdir -p "$WORK/hostile"
+cp -r scenarios/data scenarios/pathfinder_sequence.yaml "$WORK/hostile/"
+H="$WORK/hostile"
+# An entry radius inside the planet (it validated and failed at step 0 "v_air_B is not finite").
+rline=$(grep -n "radius_km: 3522.2" scenarios/pathfinder.yaml | cut -d: -f1)
+sed "s/radius_km: 3522.2/radius_km: 3300/" scenarios/pathfinder.yaml > "$H/inside.yaml"
+validate_fails entry_inside_planet \
+  "inside.yaml:$rline:[0-9]+: vehicle.bodies\[0\].initial_state.radius_km: is inside the planet: 3300 km" "$H/inside.yaml"
+# A DEM height of 1e300 (it validated and the run touched down at step 0).
+printf 'ncols 3\nnrows 3\nxllcorner 330\nyllcorner 10\ncellsize 10\n0 0 0\n0 1e300 0\n0 0 0\n' > "$H/absurd.asc"
+sed -e "s/^  model: sphere$/  model: dem\n  file: absurd.asc/" -e "/^  radius_km: 3389.7 /d" scenarios/pathfinder.yaml > "$H/dem.yaml"
+validate_fails dem_absurd_height "dem.yaml:[0-9]+:[0-9]+: terrain.file: .*absurd.asc:7: data row 2, column 2: height 1e300 m is more than 100 km" "$H/dem.yaml"
+# Hostile YAML: an include of /dev/zero, a duplicate key, a second document, an alias bomb.
+printf 'name: x\nvehicle: !include /dev/zero\n' > "$H/zero.yaml"
+validate_fails include_dev_zero "zero.yaml:2:10: vehicle: included file '/dev/zero': not a regular file" "$H/zero.yaml"
+{ cat scenarios/pathfinder.yaml; echo "seed: 7"; } > "$H/dup.yaml"
+validate_fails duplicate_key "dup.yaml:$(($(wc -l < scenarios/pathfinder.yaml) + 1)):1: seed: duplicate key" "$H/dup.yaml"
+{ cat scenarios/pathfinder.yaml; printf -- '---\nname: other\n'; } > "$H/two.yaml"
+validate_fails second_document "two.yaml:$(($(wc -l < scenarios/pathfinder.yaml) + 1)):1: a second YAML document" "$H/two.yaml"
+python3 - "$H/bomb.yaml" <<'PY'
+import sys
+t = "a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n"
+for i in range(1, 10):
+    t += "a%d: &a%d [%s]\n" % (i, i, ", ".join(["*a%d" % (i - 1)] * 10))
+open(sys.argv[1], "w").write("name: bomb\n" + t)
+PY
+validate_fails alias_bomb "bomb.yaml:[0-9]+:[0-9]+: .*more than 200000 values with every alias expanded" "$H/bomb.yaml"

@@ -1,0 +1,51 @@
+# NESC atmospheric check case 5: Sphere with constant CD dropped over a round, rotating Earth.
+# NASA/TM-2015-218675, "Check-Cases for Verification of 6-Degree-of-Freedom
+# Flight Vehicle Simulations", Vol. II, C.1.5 (vehicle: Tables 1-2, CD = 0.1; Earth and
+# gravity: Table 73). English units of the report converted exactly to SI
+# (1 ft = 0.3048 m, 1 slug = 14.59390293720636 kg). Reference results: docs/validation.md.
+name: case05_sphere_round_rotating
+description: Sphere with constant CD dropped over a round, rotating Earth
+seed: 1
+planet:
+  preset: earth
+  shape: sphere
+  sphere_radius_m: 6371007.1809
+  gravity: point_mass
+  rotation_rate_radps: 7.292115e-5
+time:
+  dt_s: 0.01               # telemetry every 0.01 s (the report's data are at 0.1 s)
+  max_time_s: 31
+end:
+  on: time
+  time_s: 30
+atmosphere:
+  model: us1976
+wind:
+  model: none
+vehicle:
+  integrator: {method: rk4, substeps: 2}
+  bodies:
+    - name: sphere             # 1-slug, 6 in diameter cannonball (Vol. II B.1.1, Tables 1-2)
+      dof: 6
+      mass_kg: 14.5939029372
+      inertia_kgm2: {xx: 4.88094461399, yy: 4.88094461399, zz: 4.88094461399}
+      aero:
+        model: constant_cd       # cannonball_aero.dml: CD = 0.1 on S = 0.1963495 ft^2
+        cd: 0.1
+        reference: {area_m2: 0.0182414655}
+      initial_state:
+        lat_deg: 0               # geodetic
+        lon_deg: 0
+        alt_m: 9144              # 30,000 ft
+        v_ned_mps: [0, 0, 0]     # at rest relative to the Earth
+        euler_deg: [0, 0, 0]     # yaw, pitch, roll from local NED: x north, y east, z down
+        w_body_degps: [10, 20, 30]   # inertial body rates (the report's tables list Earth-relative ones)
+terrain:
+  model: reference         # height 0 on the planet's reference surface
+instruments: {}
+statemachine:             # one machine that only records the drop (no commands)
+  machines:
+    - name: phase
+      initial: falling
+      states:
+        - name: falling

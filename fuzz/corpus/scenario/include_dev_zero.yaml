@@ -1,0 +1,2 @@
+name: x
+vehicle: !include /dev/zero

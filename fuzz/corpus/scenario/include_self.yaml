@@ -1,0 +1,3 @@
+name: x
+statemachine: !include pathfinder_sequence.yaml
+other: !include s.yaml

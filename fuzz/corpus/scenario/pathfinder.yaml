@@ -1,0 +1,109 @@
+# Mars Pathfinder entry, descent and landing: the default scenario.
+# Entry state and vehicle: Spencer et al., "Mars Pathfinder Entry, Descent, and
+# Landing Reconstruction", J. Spacecraft and Rockets 36(3), 1999 (entry state
+# from the AAS 98-146 table), as collected in shared/reference.
+name: pathfinder
+description: Mars Pathfinder entry from 130 km to touchdown, 6-DOF, the flown sequence of parachute, heat-shield separation, radar, RAD rockets and bridle cut
+seed: 1
+
+planet:
+  preset: mars            # NSSDC: GM 4.282837e13, mean radius 3389.5 km, rotation 7.088218e-5 rad/s
+
+time:
+  dt_s: 0.01              # major step: 100 steps per simulated second
+  max_time_s: 900         # safety limit: an error if the end condition is not met by then
+
+run:
+  rate: 0                 # as fast as possible; 1.0 = real time
+  overrun_policy: count
+
+end:
+  on: touchdown           # height above terrain of the end body <= 0
+  body: lander
+
+atmosphere:
+  model: glenn+exponential  # NASA Glenn fit below 30 km, blended into NSSDC exponential by 40 km
+  glenn: {gamma: 1.29, max_alt_m: 40000}
+  exponential: {rho0_kgpm3: 0.020, scale_height_m: 11100, temperature_k: 210, gamma: 1.29}
+  blend_width_m: 10000
+
+wind:
+  model: none
+
+vehicle:
+  # Fixed-step RK4, 10 sub-steps of 1 ms per 10 ms major step.
+  integrator: {method: rk4, substeps: 10}
+  # Body frames: x along the symmetry axis toward the heat-shield nose (into
+  # the wind in flight), origin on the axis in the plane of the aeroshell's
+  # maximum diameter. Masses and inertias of the parts are estimates (the
+  # published figure is the total, 585.3 kg); the CoM of the composite is
+  # 0.19 m behind the reference plane (with the RAD propellant).
+  bodies:
+    - name: entry_vehicle            # backshell with parachute canister and RAD rockets: the root
+      dof: 6
+      mass_kg: 146.3
+      com_m: [-0.55, 0, 0]
+      inertia_kgm2: {xx: 95, yy: 70, zz: 70}
+      propellant_kg: 13.5            # three solid RAD rockets, assumed 5 kN and 250 s each
+      propellant_com_m: [-0.9, 0, 0]
+      thrusters:
+        - {name: rad1, position_m: [-0.9, 0.3, 0], group: retro, direction: [-1, 0, 0], max_thrust_n: 5000, isp_s: 250}
+        - {name: rad2, position_m: [-0.9, -0.15, 0.26], group: retro, direction: [-1, 0, 0], max_thrust_n: 5000, isp_s: 250}
+        - {name: rad3, position_m: [-0.9, -0.15, -0.26], group: retro, direction: [-1, 0, 0], max_thrust_n: 5000, isp_s: 250}
+      aero:                          # the 70 deg sphere-cone entry vehicle, about the composite CoM
+        model: sum
+        parts:
+          - model: mach_table        # CD vs Mach along the flown path (shared/reference)
+            cd_table: data/pathfinder_cd.csv
+            reference: {area_m2: 5.526, length_m: 2.65, mrp_m: [-0.19, 0, 0]}
+          - model: linear            # static stability and pitch damping, small-angle
+            ca0: 0
+            cn_alpha_per_rad: -0.09
+            cm_alpha_per_rad: -0.11
+            cmq: -0.10
+            reference: {area_m2: 5.526, length_m: 2.65, mrp_m: [-0.19, 0, 0]}
+      aero_alternatives:
+        - name: backshell            # after heat-shield separation: backshell and lander
+          aero:
+            model: constant_cd
+            cd: 1.0
+            reference: {area_m2: 5.526, length_m: 2.65, mrp_m: [-0.3, 0, 0]}
+      parachutes:
+        # Disk-gap-band, 12.7 m nominal diameter (Spencer et al. 1999); CD about 0.4.
+        - {name: main, cd: 0.40, diameter_m: 12.7, inflation_time_s: 1.0, attach_m: [-1.0, 0, 0]}
+      initial_state:                 # entry interface, inertial, at 1997-07-04 16:51:50 UTC
+        radius_km: 3522.2
+        lat_deg: 22.6303
+        lon_deg: 338.1691
+        speed_mps: 7264.2
+        fpa_deg: -14.0610
+        azimuth_deg: 253.1479
+        attitude: wind               # nose into the air-relative wind
+        spin_rpm: 2                  # about the symmetry axis
+    - name: heatshield
+      parent: entry_vehicle
+      pose: {position_m: [0.15, 0, 0]}
+      mass_kg: 64
+      com_m: [0.1, 0, 0]
+      inertia_kgm2: {xx: 56, yy: 29, zz: 29}
+      separation: {impulse_ns: [200, 0, 0], point_m: [0, 0, 0]}   # springs push it forward, about 3 m/s
+      aero:                          # a dish falling face first
+        model: constant_cd
+        cd: 1.1
+        reference: {area_m2: 5.526, length_m: 2.65, mrp_m: [0.1, 0, 0]}
+    - name: lander                   # lander, airbags and rover, lowered on the bridle later
+      parent: entry_vehicle
+      pose: {position_m: [-0.1, 0, 0]}
+      mass_kg: 361.5
+      inertia_kgm2: {xx: 80, yy: 70, zz: 70}
+
+terrain:
+  model: sphere
+  radius_km: 3389.7                      # landing-site radius
+
+instruments:
+  altimeters:
+    # On the lander; off until the state machine enables it once the lander hangs on its bridle.
+    - {name: radar_altimeter, body: lander, noise_sigma_m: 1.0, noise_fraction: 0.005, max_range_m: 1600, enabled: false}
+
+statemachine: !include pathfinder_sequence.yaml
