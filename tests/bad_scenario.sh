@@ -85,7 +85,7 @@ validate_fails() {  # name, expected message regex, edl validate arguments...
   local rc=0
   timeout 60 "$BIN/edl" validate "$@" > "$WORK/$name.log" 2>&1 || rc=$?
   [[ $rc == 2 ]] || { cat "$WORK/$name.log"; fail "$name: edl validate exit code $rc, expected 2"; }
-  grep -Eq "$want" "$WORK/$name.log" || { cat "$WORK/$name.log"; fail "$name: message does not match '$want'"; }
+  grep -Eq -- "$want" "$WORK/$name.log" || { cat "$WORK/$name.log"; fail "$name: message does not match '$want'"; }
   pass "$name: $(cat "$WORK/$name.log")"
 }
 # --set of an indexed element assigns (it was ignored with exit 0); a missing one is an error.
