@@ -45,3 +45,11 @@ foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sa
   add_test(NAME fault_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh ${c})
   set_tests_properties(fault_${c} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 300)
 endforeach()
+# The libFuzzer targets (fuzz/): built with clang in their own folder, each run
+# for 25 s from its seed corpus (about 2 minutes of fuzzing; the first build
+# from a clean clone takes longer, hence the timeout). Not in the fuzz build itself.
+if(NOT EDL_FUZZ)
+  add_test(NAME fuzz_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh)
+  set_tests_properties(fuzz_smoke PROPERTIES ENVIRONMENT "${EDL_TEST_ENV};EDL_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz-build"
+    LABELS fuzz RUN_SERIAL TRUE TIMEOUT 3600)
+endif()
