@@ -83,7 +83,12 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   sigset_t mask;
   sigemptyset(&mask);
   for (int sig : spec.blocked) sigaddset(&mask, sig);
+  // Blocked here before fork, so the child is born with them blocked: a
+  // signal sent the moment fork returns cannot find it unprotected.
+  sigset_t parent_mask;
+  sigprocmask(SIG_BLOCK, &mask, &parent_mask);
   const pid_t pid = ::fork();
+  if (pid != 0) sigprocmask(SIG_SETMASK, &parent_mask, nullptr);
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: its own output file, default signal dispositions, exec.
