@@ -1,5 +1,10 @@
 # Loopback integration, end-to-end and fault tests. They run the built
 # executables; RUN_SERIAL keeps them from competing for the two cores.
+# The sanitizer builds (tools/sanitize.sh) run several times slower; their
+# presets scale these time limits.
+set(EDL_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplier of the integration tests' time limits")
+math(EXPR EDL_T600 "600 * ${EDL_TEST_TIMEOUT_SCALE}")
+math(EXPR EDL_T900 "900 * ${EDL_TEST_TIMEOUT_SCALE}")
 set(EDL_TEST_ENV "EDL_BIN=${CMAKE_BINARY_DIR}/bin;EDL_SOURCE=${CMAKE_SOURCE_DIR}")
 # An external subscriber, as a visualiser would be.
 add_executable(edl_test_visualiser_probe visualiser_probe.cpp)
@@ -12,30 +17,30 @@ target_link_libraries(edl_test_patch_link PRIVATE edl_common edl_terrain_synth e
 
 foreach(t e2e_pathfinder isolation bad_scenario visualiser checkcases statemachine_pathfinder)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
-  set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+  set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 endforeach()
 # Kill each service in turn: every one must be named, whatever its place in the step.
 foreach(s dynamics environment terrain instruments statemachine)
   add_test(NAME kill_${s} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh ${s})
-  set_tests_properties(kill_${s} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+  set_tests_properties(kill_${s} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 endforeach()
 # The terrain killed while its server owns the patch segment: the segment does not outlive the run.
 add_test(NAME kill_terrain_server COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_service.sh terrain scenarios/pathfinder_terrain.yaml)
-set_tests_properties(kill_terrain_server PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+set_tests_properties(kill_terrain_server PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 # A non-finite state (overflowing thrust) ends the run with one error naming body and step, in six processes and in one.
 add_test(NAME nonfinite_state COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh)
 add_test(NAME nonfinite_state_single COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nonfinite_state.sh single)
-set_tests_properties(nonfinite_state nonfinite_state_single PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+set_tests_properties(nonfinite_state nonfinite_state_single PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 # The instrument terrain server end to end (nominal, an unannounced pointing
 # jump, a boresight in body axes), and the patches sent over DDS instead of
 # shared memory (the same telemetry as over shared memory).
 foreach(t terrain_server terrain_pointing_jump terrain_boresight_body)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
-  set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+  set_tests_properties(${t} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 endforeach()
 add_test(NAME terrain_server_dds COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_server.sh dds)
-set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 900)
+set_tests_properties(terrain_server_dds PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T900})
 # Terrain patches across two hosts (network namespaces, a veth pair, a
 # multicast route; root): bit-exact, on a clean link and with datagram loss.
 add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terrain_patch_netns.sh)
-set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})

@@ -3,8 +3,51 @@ set -euo pipefail
 BIN="${EDL_BIN:?EDL_BIN must point at build/bin}"
 SRC="${EDL_SOURCE:?EDL_SOURCE must point at the source tree}"
 WORK="$(mktemp -d /tmp/edl-test.XXXXXX)"
-trap '[[ -n "${KEEP:-}" ]] || rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 pass() { echo "ok: $*"; }
 # json FILE EXPR: evaluates a Python expression on the parsed summary j.
 json() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# Under tools/sanitize.sh (EDL_SANITIZE=asan|tsan): every process of the test
+# (edl, the orchestrator, the services, the test programs) writes its
+# sanitizer reports to $WORK/sanitizer/<tool>.<pid>, not to its stderr: a
+# service's report at exit does not reach edl's status, and a test that
+# expects a failing run would not tell one failure from another. sanitizer_check
+# fails the test if there is any report, whatever the test concluded, and
+# keeps the reports in $EDL_SANITIZER_REPORTS.
+if [[ -n "${EDL_SANITIZE:-}" ]]; then
+  mkdir -p "$WORK/sanitizer"
+  # A later option overrides an earlier one of the same name.
+  [[ -z "${ASAN_OPTIONS:-}" ]] || export ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$WORK/sanitizer/asan"
+  [[ -z "${UBSAN_OPTIONS:-}" ]] || export UBSAN_OPTIONS="$UBSAN_OPTIONS:log_path=$WORK/sanitizer/ubsan"
+  [[ -z "${TSAN_OPTIONS:-}" ]] || export TSAN_OPTIONS="$TSAN_OPTIONS:log_path=$WORK/sanitizer/tsan"
+fi
+sanitizer_check() {
+  [[ -d "$WORK/sanitizer" ]] || return 0
+  local reports=("$WORK"/sanitizer/*)
+  [[ -e "${reports[0]}" ]] || return 0
+  local test_name
+  test_name="$(basename "$0" .sh)${1:+_$1}"
+  echo "FAIL: sanitizer report(s) from the processes of this test:" >&2
+  for r in "${reports[@]}"; do
+    echo "--- $r" >&2
+    cat "$r" >&2
+    if [[ -n "${EDL_SANITIZER_REPORTS:-}" ]]; then
+      mkdir -p "$EDL_SANITIZER_REPORTS/$test_name"
+      cp "$r" "$EDL_SANITIZER_REPORTS/$test_name/"
+    fi
+  done
+  return 1
+}
+# The exit trap: the sanitizer check, then the work folder removed (KEEP=1
+# keeps it). A test with its own exit trap calls lib_exit last in it.
+lib_exit() {
+  local rc=$1
+  sanitizer_check "${TEST_ARGS:-}" || rc=1
+  [[ -n "${KEEP:-}" ]] || rm -rf "$WORK"
+  exit "$rc"
+}
+TEST_ARGS="${*:-}"
+TEST_ARGS="${TEST_ARGS// /_}"
+TEST_ARGS="${TEST_ARGS//\//_}"
+trap 'lib_exit $?' EXIT

@@ -18,9 +18,10 @@ source "$(dirname "$0")/lib.sh"
 [[ $(id -u) == 0 ]] || fail "needs root for ip netns"
 A="edl-pa-$$"; B="edl-pb-$$"; VA="epa$$"; VB="epb$$"
 cleanup() {
+  local rc=$?
   ip netns del "$A" 2>/dev/null || true
   ip netns del "$B" 2>/dev/null || true
-  [[ -n "${KEEP:-}" ]] || rm -rf "$WORK"
+  lib_exit "$rc"
 }
 trap cleanup EXIT
 ip netns add "$A"
