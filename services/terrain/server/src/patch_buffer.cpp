@@ -1,3 +1,14 @@
+// The seqlock below orders its payload with std::atomic_thread_fence, which
+// ThreadSanitizer does not model (GCC warns, -Wtsan, an error with our
+// -Werror). The warning is off in TSan builds only; what TSan then checks: the
+// release store / acquire load of each slot's sequence order a completed write
+// before its read; a read that overlaps a write (which the sequence check
+// discards) would be reported as a race. The segment is normally shared
+// between processes, which TSan does not see at all (docs/validation.md,
+// "Sanitizers").
+#if defined(__SANITIZE_THREAD__)
+#pragma GCC diagnostic ignored "-Wtsan"
+#endif
 #include "edl/terrain/patch_buffer.hpp"
 
 #include <fcntl.h>
