@@ -22,6 +22,15 @@
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
 case_name="${1:?case}"
+# A failing case leaves no run behind: its background edl runs get SIGTERM
+# (each ends its run), then lib.sh's exit handling.
+cleanup() {
+  local rc=$1
+  pkill -TERM -P $$ 2> /dev/null || true
+  [[ -z "${SMALL_MOUNT:-}" ]] || umount "$SMALL_MOUNT" 2> /dev/null || true
+  lib_exit "$rc"
+}
+trap 'cleanup $?' EXIT
 short=(--set end.on=time --set end.time_s=40)
 long=(--set end.on=time --set end.time_s=200 --rate 10)
 
@@ -157,7 +166,7 @@ diskfull)
   [[ $(id -u) == 0 ]] || { echo "SKIP: needs root to mount a tmpfs"; exit 0; }
   mkdir -p "$WORK/small"
   mount -t tmpfs -o size=200k tmpfs "$WORK/small"
-  trap 'umount "$WORK/small" 2> /dev/null; [[ -n "${KEEP:-}" ]] || rm -rf "$WORK"' EXIT
+  SMALL_MOUNT="$WORK/small"
   rc=0
   "$BIN/edl" run scenarios/pathfinder.yaml --set end.on=time --set end.time_s=20 --out "$WORK/small/r" > "$WORK/a.txt" 2>&1 || rc=$?
   [[ $rc == 1 ]] || { cat "$WORK/a.txt"; fail "exit code $rc on a full disk, expected 1"; }
