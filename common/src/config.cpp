@@ -171,7 +171,9 @@ void Walk(YAML::Node node, const std::string& file, const std::string& path, std
     std::map<std::string, YAML::Mark> seen;
     std::vector<std::pair<std::string, YAML::Node>> replace;
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& k = it->first;
+      // A copy: `it->` yields a proxy that dies at the end of the expression
+      // (a reference to its member dangles: ASan stack-use-after-scope).
+      const YAML::Node k = it->first;
       if (!k.IsScalar()) {
         fail(k.Mark(), path, "a key must be plain text, got " + KindOf(k) + " (complex keys are not supported)");
       }

@@ -16,6 +16,8 @@
 namespace edl::terrain {
 namespace {
 
+constexpr double kMinCellRad = 1e-9;  // [rad] the finest DEM cell accepted (see GdalDem::GdalDem)
+
 void RegisterOnce() {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
@@ -136,6 +138,15 @@ GdalDem::GdalDem(GdalDemConfig config) : config_(std::move(config)) {
   if (!std::isfinite(lat0_) || !std::isfinite(lon0_) || std::abs(lat0_) > kPi ||
       std::abs(lat0_ + dlat_ * static_cast<double>(ny - 1)) > kPi) {
     Fail(path, "georeferencing gives latitudes outside [-180, 180] deg (wrong units?)");
+  }
+  // A cell below 1e-9 rad (3 mm on Mars) is no DEM: the height gradients
+  // (and the surface normal) over it would overflow. More than a full turn of
+  // longitude would make a point fall in two places of the grid.
+  if (!(std::abs(dlat_) >= kMinCellRad) || !(std::abs(dlon_) >= kMinCellRad) || !std::isfinite(dlon_) ||
+      std::abs(dlon_) * static_cast<double>(nx - 1) > 2.0 * kPi + 1e-9) {
+    Fail(path, "georeferencing gives cells of " + std::to_string(dlat_ / kDegToRad) + " x " +
+                   std::to_string(dlon_ / kDegToRad) + " deg: each must be at least " +
+                   std::to_string(kMinCellRad / kDegToRad) + " deg and the grid at most 360 deg of longitude");
   }
 
   GDALRasterBandH band = GDALGetRasterBand(ds.h, 1);

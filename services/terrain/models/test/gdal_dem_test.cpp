@@ -170,6 +170,35 @@ TEST(GdalDemOffNominal, AbsurdHeightNamesRowAndColumn) {
   fs::remove_all(dir);
 }
 
+// Found by edl_fuzz_gdal_dem (fuzz/corpus/gdal_dem/tiny_cell.tif): a
+// geotransform with a vanishing pixel size gave "valid" answers whose surface
+// normal was NaN (the height gradient over the cell overflowed).
+TEST(GdalDemOffNominal, VanishingCellIsRefused) {
+  const fs::path dir = TempDir();
+  for (const double cell_deg : {1e-300, 1e-12}) {
+    const std::string path = (dir / "tiny.tif").string();
+    GeoTiffGrid g = PlaneGrid();
+    g.cell_deg = cell_deg;
+    WriteGeoTiff(path, g);
+    const std::string err = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(path)); });
+    EXPECT_NE(err.find(path + ": georeferencing gives cells of "), std::string::npos) << cell_deg << ": " << err;
+    EXPECT_NE(err.find("each must be at least"), std::string::npos) << err;
+  }
+  // A grid wider than a full turn of longitude.
+  const std::string path = (dir / "wide.tif").string();
+  GeoTiffGrid g;
+  g.rows = 2;
+  g.cols = 40;
+  g.west_deg = -180.0;
+  g.north_deg = 5.0;
+  g.cell_deg = 10.0;  // 39 cells: 390 deg
+  g.values.assign(g.rows * g.cols, 100.0f);
+  WriteGeoTiff(path, g);
+  const std::string err = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(path)); });
+  EXPECT_NE(err.find("at most 360 deg of longitude"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
 TEST(GdalDem, NodataIsInvalid) {
   const fs::path dir = TempDir();
   const std::string path = (dir / "hole.tif").string();
