@@ -307,7 +307,6 @@ struct Orchestrator::Impl {
     params = ParseRunParams(config::RootOf(doc));
     if (opt.rate >= 0) params.rate = opt.rate;
     participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator", opt.run_id);
-    waiter = std::make_unique<dds::Waiter>();
     participant->listener().SetOnLost([w = waiter.get()] { w->Notify(); });
     tick_w = std::make_unique<dds::Writer<msg::Tick, msg::TickPubSubType>>(*participant, topics::kTick, qos::kStepWriter);
     control_w = std::make_unique<dds::Writer<msg::RunControl, msg::RunControlPubSubType>>(*participant, topics::kRunControl,
@@ -788,6 +787,9 @@ struct Orchestrator::Impl {
 Orchestrator::Orchestrator(OrchestratorOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->opt = std::move(options);
   impl_->log = MakeServiceLogger("orchestrator", impl_->opt.run_id, impl_->opt.log_file, impl_->clock);
+  // Made here, not in Setup: RequestStop and ReportLost (other threads) use
+  // it from the start.
+  impl_->waiter = std::make_unique<dds::Waiter>();
 }
 
 Orchestrator::~Orchestrator() = default;
