@@ -480,7 +480,13 @@ int RunScenario(const RunArgs& a) {
   }
   ::close(hb[1]);
   ::fcntl(hb[0], F_SETFL, O_NONBLOCK);
+  // Until its first beat the orchestrator is starting (exec, reading the
+  // scenario, creating its participant: slow under a sanitizer or a loaded
+  // host), so the first beat may take as long as the start-up timeout.
   constexpr auto kHeartbeatTimeout = std::chrono::seconds(5);
+  const auto first_beat_timeout = std::max<std::chrono::steady_clock::duration>(
+      std::chrono::seconds(30), std::chrono::milliseconds(static_cast<long>(params.startup_timeout_s * 1000)));
+  bool beat_seen = false;
   constexpr auto kStopGrace = std::chrono::seconds(5);  // after SIGTERM to the orchestrator
   auto last_beat = std::chrono::steady_clock::now();
   std::string supervisor_error;  // why edl ended the orchestrator itself
@@ -511,14 +517,17 @@ int RunScenario(const RunArgs& a) {
     pollfd pfd{hb[0], POLLIN, 0};
     if (::poll(&pfd, 1, 10) > 0) {
       char buf[256];
-      while (::read(hb[0], buf, sizeof buf) > 0) last_beat = std::chrono::steady_clock::now();
+      while (::read(hb[0], buf, sizeof buf) > 0) {
+        last_beat = std::chrono::steady_clock::now();
+        beat_seen = true;
+      }
     }
     const auto now = std::chrono::steady_clock::now();
     if (g_interrupted && !termed_at) {
       ::kill(orch_pid, SIGTERM);
       termed_at = now;
     }
-    const bool silent = now - last_beat > kHeartbeatTimeout;
+    const bool silent = now - last_beat > (beat_seen ? kHeartbeatTimeout : first_beat_timeout);
     const bool deaf = termed_at && now - *termed_at > kStopGrace;
     if ((silent || deaf) && supervisor_error.empty()) {
       char buf[160];
