@@ -280,22 +280,32 @@ cli)
   pass "cli: usage errors exit 2, unsafe names refused"
   ;;
 neighbour)
+  # The neighbour runs paced for 100 s of wall time; the eight victims run at
+  # the same time as each other, each broken once it is stepping.
   n_args=(--set end.on=time --set end.time_s=200)
   "$BIN/edl" run scenarios/pathfinder.yaml "${n_args[@]}" --rate 2 --out "$WORK/n" > "$WORK/n.txt" 2>&1 &
   pn=$!
   wait_rows "$WORK/n" 10
   dn=$(sed -n 's/.* on DDS domain \([0-9]*\) .*/\1/p' "$WORK/n.txt")
   [[ -n $dn ]] || fail "no domain for the neighbour"
-  victim() {  # how
-    local how=$1 scen=scenarios/pathfinder.yaml extra=()
+  hows=(edl9 stop orch9 svc9 svcstop int group9 exitnow)
+  # Victims paced like the neighbour: eight runs flat out would only measure
+  # how an overloaded 2-core host starves start-ups.
+  victim_args=(--set end.on=time --set end.time_s=200 --rate 2)
+  declare -A vpid
+  for how in "${hows[@]}"; do
+    scen=scenarios/pathfinder.yaml extra=()
     [[ $how == group9 ]] && scen=scenarios/pathfinder_terrain.yaml
     [[ $how == exitnow ]] && extra=(--launch terrain=no_such_wrapper)
     if [[ $how == group9 ]]; then
-      setsid "$BIN/edl" run "$scen" "${long[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
+      setsid "$BIN/edl" run "$scen" "${victim_args[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
     else
-      "$BIN/edl" run "$scen" "${long[@]}" "${extra[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
+      "$BIN/edl" run "$scen" "${victim_args[@]}" "${extra[@]}" --out "$WORK/v_$how" > "$WORK/v_$how.txt" 2>&1 &
     fi
-    local pv=$!
+    vpid[$how]=$!
+  done
+  for how in "${hows[@]}"; do
+    pv=${vpid[$how]}
     [[ $how == exitnow ]] || wait_rows "$WORK/v_$how" 30
     case $how in
       edl9) kill -9 $pv ;;
@@ -306,17 +316,21 @@ neighbour)
       int) kill -INT $pv ;;
       group9) kill -9 -- -$pv ;;
     esac
-    wait $pv 2> /dev/null || true
-    gone $pv 10
-    echo "  victim $how: $(json "$WORK/v_$how/summary.json" "j['error']" 2> /dev/null || echo 'no summary (whole group killed)')"
-  }
-  for how in edl9 stop orch9 svc9 svcstop int group9 exitnow; do victim $how; done
+  done
   # A stranger on the neighbour's own domain, and a malformed scenario.
   "$BIN/edl-dynamics" --domain "$dn" --run-id stranger > /dev/null 2>&1 &
   ps=$!
   sleep 1; kill -9 $ps; wait $ps 2> /dev/null || true
   "$BIN/edl" run scenarios/pathfinder.yaml --set 'vehicle.bodies[0].mass_kg=heavy' > /dev/null 2>&1 && fail "a malformed scenario ran"
-  kill -0 $pn 2> /dev/null || fail "the neighbour ended before the victims did: this case tests less than it says"
+  for how in "${hows[@]}"; do
+    wait "${vpid[$how]}" 2> /dev/null || true
+    gone "${vpid[$how]}" 15
+    echo "  victim $how: $(json "$WORK/v_$how/summary.json" "j['error']" 2> /dev/null || echo 'no summary (whole group killed)')"
+  done
+  if ! kill -0 $pn 2> /dev/null; then
+    cat "$WORK/n.txt"
+    fail "the neighbour ended before the victims did ($(json "$WORK/n/summary.json" "j['status'] + ': ' + j['error']" 2> /dev/null || echo 'no summary')): this case tests less than it says"
+  fi
   wait $pn || { cat "$WORK/n.txt"; fail "the neighbour failed: $(json "$WORK/n/summary.json" "j['error']")"; }
   "$BIN/edl" run scenarios/pathfinder.yaml "${n_args[@]}" --out "$WORK/solo" > /dev/null 2>&1 || fail "solo run failed"
   for f in "$WORK"/solo/telemetry/*.csv; do

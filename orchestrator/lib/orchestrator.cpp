@@ -531,8 +531,11 @@ struct Orchestrator::Impl {
     SimTimeNs next_dt = dt;
     std::string dt_change;  // event detail when next_dt was set by a command
     std::uint32_t pending_commands = 0;
-    IdleSpinners spinners(params.rate > 0 ? params.idle_spin != RunParams::IdleSpin::kOff
-                                          : params.idle_spin == RunParams::IdleSpin::kOn);
+    // Only when asked for (`run.idle_spin: on`): SCHED_IDLE is idle only
+    // within the spinners' own scheduling group; against another session's
+    // autogroup (a run started with setsid, another user's work) they take a
+    // full share of the CPUs and starve it (docs/robustness.md).
+    IdleSpinners spinners(params.idle_spin == RunParams::IdleSpin::kOn);
     const auto wall0 = Clock::now();
     loop_start = wall0;
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
