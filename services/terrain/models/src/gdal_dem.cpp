@@ -75,8 +75,17 @@ GdalDem::GdalDem(GdalDemConfig config) : config_(std::move(config)) {
   RegisterOnce();
   QuietErrors quiet;
   DatasetCloser ds;
-  ds.h = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr);
-  if (ds.h == nullptr) Fail(path, "not a raster GDAL can open (unknown format or corrupt header)");
+  // Only the formats planetary DEMs come in: GDAL's other drivers include
+  // ones that allocate from a header alone (CTABLE V2: a 237-byte file cost
+  // 250 MB and seconds, found by edl_fuzz_gdal_dem) or open other files
+  // (VRT), neither of which a DEM needs.
+  static const char* const kDemDrivers[] = {"GTiff", "COG", "PDS", "PDS4", "ISIS2", "ISIS3", "VICAR", "AAIGrid",
+                                            "EHdr", "ENVI", "HFA", "netCDF", "USGSDEM", "GSBG", "GS7BG", nullptr};
+  ds.h = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDemDrivers, nullptr, nullptr);
+  if (ds.h == nullptr) {
+    Fail(path, "not a DEM raster GDAL can open (unknown or unaccepted format, or a corrupt header; accepted: GeoTIFF, "
+               "COG, PDS, PDS4, ISIS2/3, VICAR, ESRI ASCII and BIL/ENVI/ERDAS grids, netCDF, USGS DEM, Surfer)");
+  }
   if (GDALGetRasterCount(ds.h) < 1) Fail(path, "no raster band");
   const int nx = GDALGetRasterXSize(ds.h), ny = GDALGetRasterYSize(ds.h);
   if (nx < 2 || ny < 2) Fail(path, "raster must be at least 2 x 2");

@@ -199,6 +199,22 @@ TEST(GdalDemOffNominal, VanishingCellIsRefused) {
   fs::remove_all(dir);
 }
 
+// Found by edl_fuzz_gdal_dem (fuzz/corpus/gdal_dem/ctable_header.bin): a
+// 237-byte CTABLE V2 grid-shift header made GDAL allocate 250 MB. Formats
+// that are no DEM are refused.
+TEST(GdalDemOffNominal, NonDemFormatIsRefused) {
+  const fs::path dir = TempDir();
+  const std::string path = (dir / "shift.ct2").string();
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "CTABLE V2";
+    f << std::string(160 - 9, '\0');
+  }
+  const std::string err = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(path)); });
+  EXPECT_NE(err.find(path + ": not a DEM raster GDAL can open"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
 TEST(GdalDem, NodataIsInvalid) {
   const fs::path dir = TempDir();
   const std::string path = (dir / "hole.tif").string();
