@@ -76,15 +76,16 @@ GdalDem::GdalDem(GdalDemConfig config) : config_(std::move(config)) {
   QuietErrors quiet;
   DatasetCloser ds;
   // Only the formats planetary DEMs come in: GDAL's other drivers include
-  // ones that allocate from a header alone (CTABLE V2: a 237-byte file cost
-  // 250 MB and seconds, found by edl_fuzz_gdal_dem) or open other files
-  // (VRT), neither of which a DEM needs.
+  // ones that allocate from a header alone (found by edl_fuzz_gdal_dem: a
+  // 237-byte CTABLE V2 file cost 250 MB and seconds; a 22-byte netCDF file
+  // made libnetcdf ask for 9.3 GB) or open other files (VRT), none of which a
+  // DEM needs.
   static const char* const kDemDrivers[] = {"GTiff", "COG", "PDS", "PDS4", "ISIS2", "ISIS3", "VICAR", "AAIGrid",
-                                            "EHdr", "ENVI", "HFA", "netCDF", "USGSDEM", "GSBG", "GS7BG", nullptr};
+                                            "EHdr", "ENVI", "HFA", "USGSDEM", "GSBG", "GS7BG", nullptr};
   ds.h = GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDemDrivers, nullptr, nullptr);
   if (ds.h == nullptr) {
     Fail(path, "not a DEM raster GDAL can open (unknown or unaccepted format, or a corrupt header; accepted: GeoTIFF, "
-               "COG, PDS, PDS4, ISIS2/3, VICAR, ESRI ASCII and BIL/ENVI/ERDAS grids, netCDF, USGS DEM, Surfer)");
+               "COG, PDS, PDS4, ISIS2/3, VICAR, ESRI ASCII and BIL/ENVI/ERDAS grids, USGS DEM, Surfer)");
   }
   if (GDALGetRasterCount(ds.h) < 1) Fail(path, "no raster band");
   const int nx = GDALGetRasterXSize(ds.h), ny = GDALGetRasterYSize(ds.h);

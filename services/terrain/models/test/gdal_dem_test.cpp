@@ -212,6 +212,16 @@ TEST(GdalDemOffNominal, NonDemFormatIsRefused) {
   }
   const std::string err = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(path)); });
   EXPECT_NE(err.find(path + ": not a DEM raster GDAL can open"), std::string::npos) << err;
+  // fuzz/corpus/gdal_dem/netcdf_header.nc: 22 bytes for which libnetcdf asked 9.3 GB.
+  const std::string nc = (dir / "x.nc").string();
+  {
+    std::ofstream f(nc, std::ios::binary);
+    const unsigned char b[] = {0x43, 0x44, 0x46, 0x02, 0xb3, 0x30, 0xc6, 0x00, 0x00, 0x00, 0x00,
+                               0x0a, 0x45, 0x4e, 0x44, 0x0a, 0x00, 0x00, 0x00, 0x16, 0x2a, 0x56};
+    f.write(reinterpret_cast<const char*>(b), sizeof b);
+  }
+  const std::string err_nc = edl::test::ThrownMessage<std::runtime_error>([&] { GdalDem dem(Cfg(nc)); });
+  EXPECT_NE(err_nc.find(nc + ": not a DEM raster GDAL can open"), std::string::npos) << err_nc;
   fs::remove_all(dir);
 }
 
