@@ -1,6 +1,6 @@
 # The orchestrator library (validation, lockstep, recorder, summary), the
 # orchestrator process and the `edl` command-line front end.
-add_library(edl_orchestrator STATIC lib/scenario_check.cpp lib/orchestrator.cpp)
+add_library(edl_orchestrator STATIC lib/scenario_check.cpp lib/orchestrator.cpp lib/in_process.cpp)
 edl_target_defaults(edl_orchestrator)
 target_include_directories(edl_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(edl_orchestrator PUBLIC edl_common edl_dynamics_node edl_environment_node edl_terrain_node

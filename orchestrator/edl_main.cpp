@@ -1,6 +1,6 @@
 // edl: the command-line front end. `edl run` validates a scenario, starts the
-// five services and the orchestrator on this host (or hosts them all on
-// threads of this process with --single-process), supervises them and prints
+// five services and the orchestrator on this host (or hosts them all in this
+// process with --single-process, in_process.hpp), supervises them and prints
 // the event timeline. `edl validate` only checks a scenario.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -27,18 +27,13 @@
 #include <thread>
 #include <unistd.h>
 
-#include "dynamics_node.hpp"
 #include "edl/config.hpp"
 #include "edl/domain.hpp"
 #include "edl/sys.hpp"
 #include "edl/terrain/patch_buffer.hpp"
 #include "edl/topics.hpp"
-#include "environment_node.hpp"
-#include "instruments_node.hpp"
 #include "orchestrator.hpp"
 #include "scenario_check.hpp"
-#include "statemachine_node.hpp"
-#include "terrain_node.hpp"
 
 namespace fs = std::filesystem;
 
@@ -364,27 +359,9 @@ int RunScenario(const RunArgs& a) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   if (a.single_process) {
-    edl::NodeOptions no;
-    no.domain_id = lease->id();
-    no.run_id = run_id;
-    std::vector<std::unique_ptr<edl::ServiceNode>> nodes;
-    auto with_log = [&](const char* name) {
-      edl::NodeOptions o = no;
-      o.log_file = (out / "logs" / (std::string(name) + ".log")).string();
-      o.out_dir = out.string();
-      o.startup_timeout_s = params.startup_timeout_s;
-      return o;
-    };
-    try {
-      nodes.push_back(std::make_unique<edl::dyn::DynamicsNode>(with_log("dynamics")));
-      nodes.push_back(std::make_unique<edl::env::EnvironmentNode>(with_log("environment")));
-      nodes.push_back(std::make_unique<edl::terrain::TerrainNode>(with_log("terrain")));
-      nodes.push_back(std::make_unique<edl::instruments::InstrumentsNode>(with_log("instruments")));
-      nodes.push_back(std::make_unique<edl::sm::StatemachineNode>(with_log("statemachine")));
-    } catch (const std::exception& e) {
-      std::cerr << "edl: " << e.what() << "\n";
-      return 1;
-    }
+    // In process: the orchestrator hosts the five services on this thread
+    // (orchestrator/lib/in_process.hpp); a second thread only turns a signal
+    // into a stop request.
     edl::orch::OrchestratorOptions oo;
     oo.domain_id = lease->id();
     oo.run_id = run_id;
@@ -393,36 +370,18 @@ int RunScenario(const RunArgs& a) {
     oo.scenario_path = (out / "scenario.yaml").string();
     oo.rate = a.rate;
     oo.log_file = (out / "logs" / "orchestrator.log").string();
+    oo.in_process = true;
     edl::orch::Orchestrator orch(oo);
-    std::vector<std::thread> threads;
-    std::vector<std::atomic<int>> codes(nodes.size());
-    std::vector<std::atomic<bool>> finished(nodes.size());
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      finished[i] = false;
-      threads.emplace_back([&, i] {
-        codes[i] = nodes[i]->Run();
-        finished[i] = true;
-      });
-    }
     std::atomic<bool> orch_done{false};
     std::thread watcher([&] {
-      std::vector<bool> reported(nodes.size(), false);
       while (!orch_done) {
         if (g_interrupted) orch.RequestStop();
-        for (std::size_t i = 0; i < nodes.size(); ++i) {
-          if (finished[i] && !reported[i]) {
-            reported[i] = true;
-            orch.ReportLost(std::string(edl::ServiceName(nodes[i]->service())), "its thread ended");
-          }
-        }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     });
     orch.Run();
     orch_done = true;
     watcher.join();
-    for (auto& n : nodes) n->RequestStop();
-    for (auto& t : threads) t.join();
     RemoveRunSegments(run_id);
     return PrintSummary(out);
   }
@@ -610,7 +569,7 @@ int main(int argc, char** argv) {
             return std::string();
           },
           "RATE>=0"));
-  run->add_flag("--single-process", ra.single_process, "host every node on threads of this process");
+  run->add_flag("--single-process", ra.single_process, "host the five services in this process (no DDS between them; run.publish says what goes out)");
   run->add_option("--domain", ra.domain, "DDS domain id (default: a free one)")->check(CLI::Range(0, 232));
   run->add_option("--set", ra.overrides, "override a scenario value: key.path=value (repeatable)");
   run->add_option("--launch", ra.launch,

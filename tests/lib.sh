@@ -51,3 +51,21 @@ TEST_ARGS="${*:-}"
 TEST_ARGS="${TEST_ARGS// /_}"
 TEST_ARGS="${TEST_ARGS//\//_}"
 trap 'lib_exit $?' EXIT
+
+# Check case 1 (the dragless sphere) with a thruster of 1e300 N fired at
+# t = 0.5 s: its state overflows at step 50..52 (nonfinite_state.sh,
+# in_process.sh). Args: integrator method, output file.
+absurd_thruster_scenario() {
+  sed -e "s/integrator: {method: rk4, substeps: 2}/integrator: {method: $1, substeps: 2}/" \
+      -e 's/^      mass_kg: 14.5939029372$/      mass_kg: 14.5939029372\n      propellant_kg: 1\n      thrusters:\n        - {name: absurd, direction: [1, 0, 0], max_thrust_n: 1e300, isp_s: 1e300}/' \
+      scenarios/checkcases/case01_dragless_sphere.yaml > "$2"
+  grep -q "name: absurd" "$2" || fail "scenario edit did not apply"
+  cat >> "$2" <<'YAML'
+          transitions:
+            - to: burning
+              guard: "t >= 0.5"
+        - name: burning
+          on_entry:
+            - {command: throttle, target: absurd, value: 1.0}
+YAML
+}

@@ -9,23 +9,9 @@ source "$(dirname "$0")/lib.sh"
 cd "$SRC"
 mode=()
 [[ "${1:-}" == single ]] && mode=(--single-process)
-make_scenario() {  # method, output file
-  sed -e "s/integrator: {method: rk4, substeps: 2}/integrator: {method: $1, substeps: 2}/" \
-      -e 's/^      mass_kg: 14.5939029372$/      mass_kg: 14.5939029372\n      propellant_kg: 1\n      thrusters:\n        - {name: absurd, direction: [1, 0, 0], max_thrust_n: 1e300, isp_s: 1e300}/' \
-      scenarios/checkcases/case01_dragless_sphere.yaml > "$2"
-  grep -q "name: absurd" "$2" || fail "scenario edit did not apply"
-  cat >> "$2" <<'YAML'
-          transitions:
-            - to: burning
-              guard: "t >= 0.5"
-        - name: burning
-          on_entry:
-            - {command: throttle, target: absurd, value: 1.0}
-YAML
-}
 for method in rk4 cvode_adams cvode_bdf arkode_erk; do
   s="$WORK/$method.yaml"
-  make_scenario "$method" "$s"
+  absurd_thruster_scenario "$method" "$s"
   "$BIN/edl" validate "$s" > "$WORK/$method.validate" 2>&1 || { cat "$WORK/$method.validate"; fail "$method: scenario does not validate"; }
   rc=0
   timeout 120 "$BIN/edl" run "$s" "${mode[@]}" --out "$WORK/$method" > "$WORK/$method.txt" 2>&1 || rc=$?

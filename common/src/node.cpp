@@ -17,19 +17,32 @@ constexpr auto kInputTimeout = std::chrono::seconds(30);
 
 }  // namespace
 
+Publish ParsePublish(const config::Node& scenario) {
+  const auto run = scenario.OptionalChild("run");
+  if (!run) return Publish::kAll;
+  const std::string p = run->OneOf("publish", {"all", "states", "none"}, "all");
+  return p == "none" ? Publish::kNone : p == "states" ? Publish::kStates : Publish::kAll;
+}
+
 ServiceNode::ServiceNode(Service service, NodeOptions options)
     : service_(service), options_(std::move(options)), clock_(std::make_shared<SimClock>()) {
   logger_ = MakeServiceLogger(std::string(ServiceName(service_)), options_.run_id, options_.log_file, clock_);
-  participant_ = std::make_unique<dds::Participant>(options_.domain_id, "edl-" + std::string(ServiceName(service_)),
-                                                    options_.run_id);
+  for (Service s : kSteppedServices) has_upstream_ = has_upstream_ || AckConsumer(s) == service_;
+  if (options_.hosted) {
+    // The host runs the lifecycle: no step protocol over DDS.
+    if (options_.bus == nullptr) throw std::invalid_argument("a hosted node needs the host's local bus");
+    participant_ = options_.shared_participant;
+    return;
+  }
+  owned_participant_ = std::make_unique<dds::Participant>(options_.domain_id, "edl-" + std::string(ServiceName(service_)),
+                                                          options_.run_id);
+  participant_ = owned_participant_.get();
   waiter_ = std::make_unique<dds::Waiter>();
   // A lost participant of this run (the orchestrator's lease expired) is
   // seen by the waiting thread at once, not at its next input timeout.
   participant_->listener().SetOnLost([w = waiter_.get()] { w->Notify(); });
   status_writer_ = std::make_unique<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>>(
       *participant_, topics::kServiceStatus, qos::kConfigWriter);
-  event_writer_ = std::make_unique<dds::Writer<msg::Event, msg::EventPubSubType>>(*participant_, topics::kEvent,
-                                                                                 qos::kEventWriter);
   ack_writer_ = std::make_unique<dds::Writer<msg::StepAck, msg::StepAckPubSubType>>(*participant_, AckTopic(service_),
                                                                                    qos::kStepWriter);
   config_reader_ = std::make_unique<dds::Reader<msg::RunConfig, msg::RunConfigPubSubType>>(
@@ -82,8 +95,36 @@ ServiceNode::ServiceNode(Service service, NodeOptions options)
   }
 }
 
+bool ServiceNode::PublicOnly(const std::string& topic) {
+  if (topic == topics::kEvent) return true;
+  for (const auto& w : Wiring()) {
+    if (w.name == topic) return w.subscribers.empty();
+  }
+  return false;
+}
+
+void ServiceNode::SetUpPublishing(const config::Node& scenario) {
+  publish_ = ParsePublish(scenario);
+  if (participant_ == nullptr) return;  // hosted with nothing to publish
+  if (Publishes(publish_, topics::kEvent)) {
+    event_writer_ = std::make_unique<dds::Writer<msg::Event, msg::EventPubSubType>>(*participant_, topics::kEvent,
+                                                                                   qos::kEventWriter);
+  }
+  if (!options_.hosted || publish_ != Publish::kAll) return;
+  // Hosted, publishing everything: the status and the commands go out too,
+  // for outside subscribers (inside, the host hands the commands over).
+  status_writer_ = std::make_unique<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>>(
+      *participant_, topics::kServiceStatus, qos::kConfigWriter);
+  for (const auto& w : Wiring()) {
+    if (w.name == topics::kCommand && w.publisher == service_) {
+      command_writer_ = std::make_unique<dds::Writer<msg::Command, msg::CommandPubSubType>>(
+          *participant_, topics::kCommand, qos::kEventWriter);
+    }
+  }
+}
+
 ServiceNode::~ServiceNode() {
-  if (participant_) participant_->listener().SetOnLost(nullptr);
+  if (owned_participant_) owned_participant_->listener().SetOnLost(nullptr);
 }
 
 void ServiceNode::RequestStop() {
@@ -92,6 +133,7 @@ void ServiceNode::RequestStop() {
 }
 
 void ServiceNode::PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail) {
+  if (!status_writer_) return;  // hosted, not publishing it
   msg::ServiceStatus s;
   s.run_id(options_.run_id);
   s.step(step);
@@ -115,6 +157,13 @@ bool ServiceNode::StopOrAbortSeen() {
 }
 
 void ServiceNode::WaitFor(const std::function<bool()>& pred, const char* what) {
+  if (options_.hosted) {
+    // Everything of the step was handed over before this node runs: what is
+    // not there now never comes.
+    for (const auto& d : local_drains_) d();
+    if (pred()) return;
+    throw std::runtime_error(std::string("in process: ") + what + " did not arrive before the step");
+  }
   const auto deadline = std::chrono::steady_clock::now() + kInputTimeout;
   const bool ok = waiter_->WaitUntil([&] { return pred() || StopOrAbortSeen(); }, deadline);
   if (pred()) return;
@@ -125,14 +174,16 @@ void ServiceNode::WaitFor(const std::function<bool()>& pred, const char* what) {
 }
 
 void ServiceNode::PublishCommand(msg::Command& c) {
-  EDL_CHECK(command_writer_ != nullptr);
+  bool publisher = false;
+  for (const auto& w : Wiring()) publisher = publisher || (w.name == topics::kCommand && w.publisher == service_);
+  EDL_CHECK(publisher);
   c.run_id(options_.run_id);
   c.step(current_step_);
   c.issued_step(current_step_);
   c.effective_step(current_step_ + 1);
   c.source(static_cast<std::uint8_t>(service_));
   c.seq(command_sequence_++);
-  command_writer_->Write(c);
+  if (command_writer_) command_writer_->Write(c);
   ack_.issued().push_back(c);
 }
 
@@ -146,7 +197,7 @@ void ServiceNode::PublishEvent(std::uint64_t step, SimTimeNs t, const std::strin
   e.source(static_cast<std::uint8_t>(service_));
   e.name(name);
   e.detail(detail);
-  event_writer_->Write(e);
+  if (event_writer_) event_writer_->Write(e);
   ack_.events().push_back(e);
 }
 
@@ -193,6 +244,93 @@ void ServiceNode::WaitMatched() {
   }
 }
 
+msg::AckStatus ServiceNode::ExecuteStep(std::uint64_t k) {
+  const msg::Tick& tick = CurrentTick();
+  clock_->Set(tick.t_ns());
+  current_step_ = k;
+  ack_ = msg::StepAck();
+  const auto t0 = std::chrono::steady_clock::now();
+  msg::StepAck& ack = ack_;
+  ack.run_id(options_.run_id);
+  ack.step(k);
+  ack.service(static_cast<std::uint8_t>(service_));
+  msg::ServiceReport report;
+  report.service(static_cast<std::uint8_t>(service_));
+  ack.t_ns(tick.t_ns());
+  ack.dt_ns(tick.dt_ns());
+  ack.commands_due(tick.commands());
+  bool upstream_failed = false;
+  for (const auto& r : upstream_ack_.reports()) upstream_failed = upstream_failed || r.status() == msg::ACK_ERROR;
+  if (upstream_failed) {
+    // Nothing to compute from; the forwarded report names the failure.
+    report.status(msg::ACK_OK);
+    report.detail("step skipped: upstream service failed");
+  } else {
+    try {
+      const bool end = Step(k, tick.t_ns(), tick.dt_ns());
+      report.status(end ? msg::ACK_END_REQUESTED : msg::ACK_OK);
+    } catch (const RunAborted&) {
+      throw;
+    } catch (const std::exception& e) {
+      report.status(msg::ACK_ERROR);
+      report.detail(e.what());
+      log().error("step {} failed: {}", k, e.what());
+    }
+  }
+  std::uint32_t rhs = 0, sub = 0, rejected = 0;
+  Effort(rhs, sub, rejected);
+  report.rhs_evals(rhs);
+  report.substeps(sub);
+  report.rejected_steps(rejected);
+  report.commands(static_cast<std::uint32_t>(ack.issued().size()));
+  report.compute_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+  const msg::AckStatus status = report.status();
+  ack.reports().push_back(std::move(report));
+  if (has_upstream_) ForwardUpstream(ack);
+  return status;
+}
+
+void ServiceNode::HostedConfigure(const config::Node& scenario, std::uint64_t seed) {
+  EDL_CHECK(options_.hosted);
+  SetUpPublishing(scenario);
+  PublishStatus(msg::STATE_STARTING, 0, "");
+  Configure(scenario, seed);
+  PublishStatus(msg::STATE_READY, 0, "");
+  log().info("ready, hosted in process {}", ::getpid());
+}
+
+msg::StepAck& ServiceNode::HostedStep(std::uint64_t k, const msg::Tick* tick, msg::StepAck* upstream,
+                                      const std::vector<msg::Command>& issued_before) {
+  upstream_ack_ = msg::StepAck();
+  if (upstream != nullptr) {
+    upstream_ack_ = std::move(*upstream);
+    tick_.run_id(upstream_ack_.run_id());
+    tick_.step(k);
+    tick_.t_ns(upstream_ack_.t_ns());
+    tick_.dt_ns(upstream_ack_.dt_ns());
+    tick_.commands(upstream_ack_.commands_due());
+    tick_ptr_ = &tick_;
+  } else {
+    EDL_CHECK(tick != nullptr);
+    tick_ptr_ = tick;
+  }
+  if (!running_reported_) {
+    PublishStatus(msg::STATE_RUNNING, k, "");
+    running_reported_ = true;
+  }
+  commands_now_.clear();
+  for (const auto& c : issued_before) {
+    if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
+  }
+  if (ExecuteStep(k) == msg::ACK_ERROR) PublishStatus(msg::STATE_ERROR, k, ack_.reports().front().detail());
+  return ack_;
+}
+
+void ServiceNode::HostedEnd(bool ok, const std::string& detail) {
+  CallOnStop();
+  PublishStatus(ok ? msg::STATE_STOPPED : msg::STATE_ERROR, current_step_, detail);
+}
+
 int ServiceNode::Run() {
   std::uint64_t k = 0;
   try {
@@ -202,11 +340,11 @@ int ServiceNode::Run() {
     WaitConfig(yaml, seed);
     config::Document doc = config::LoadText(yaml, "<run config>");
     config::Node root = config::RootOf(doc);
+    SetUpPublishing(root);
     Configure(root, seed);
     WaitMatched();
     PublishStatus(msg::STATE_READY, 0, "");
     log().info("ready on domain {}", options_.domain_id);
-    bool running_reported = false;
     while (true) {
       upstream_ack_ = msg::StepAck();
       if (upstream_) {
@@ -225,64 +363,25 @@ int ServiceNode::Run() {
         tick_ = ticks_->TakeFirst(k);
         ticks_->EraseBefore(k + 1);
       }
-      const msg::Tick& tick = tick_;
-      if (!running_reported) {
+      tick_ptr_ = &tick_;
+      if (!running_reported_) {
         PublishStatus(msg::STATE_RUNNING, k, "");
-        running_reported = true;
+        running_reported_ = true;
       }
-      clock_->Set(tick.t_ns());
-      current_step_ = k;
-      ack_ = msg::StepAck();
       commands_now_.clear();
       // A service that does not subscribe to commands (the wiring says so) is
       // never their target.
-      if (tick.commands() > 0 && command_inbox_) {
-        WaitFor([&] { return k > 0 && command_inbox_->CountAt(k - 1) >= tick.commands(); }, "the commands of this step");
+      if (tick_.commands() > 0 && command_inbox_) {
+        WaitFor([&] { return k > 0 && command_inbox_->CountAt(k - 1) >= tick_.commands(); }, "the commands of this step");
         for (const auto& c : *command_inbox_->At(k - 1)) {
           if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
         }
       }
       if (command_inbox_ && k > 0) command_inbox_->EraseBefore(k);
-      const auto t0 = std::chrono::steady_clock::now();
-      msg::StepAck& ack = ack_;
-      ack.run_id(options_.run_id);
-      ack.step(k);
-      ack.service(static_cast<std::uint8_t>(service_));
-      msg::ServiceReport report;
-      report.service(static_cast<std::uint8_t>(service_));
-      ack.t_ns(tick.t_ns());
-      ack.dt_ns(tick.dt_ns());
-      ack.commands_due(tick.commands());
-      bool upstream_failed = false;
-      for (const auto& r : upstream_ack_.reports()) upstream_failed = upstream_failed || r.status() == msg::ACK_ERROR;
-      if (upstream_failed) {
-        // Nothing to compute from; the forwarded report names the failure.
-        report.status(msg::ACK_OK);
-        report.detail("step skipped: upstream service failed");
-      } else {
-        try {
-          const bool end = Step(k, tick.t_ns(), tick.dt_ns());
-          report.status(end ? msg::ACK_END_REQUESTED : msg::ACK_OK);
-        } catch (const RunAborted&) {
-          throw;
-        } catch (const std::exception& e) {
-          report.status(msg::ACK_ERROR);
-          report.detail(e.what());
-          log().error("step {} failed: {}", k, e.what());
-        }
-      }
-      std::uint32_t rhs = 0, sub = 0, rejected = 0;
-      Effort(rhs, sub, rejected);
-      report.rhs_evals(rhs);
-      report.substeps(sub);
-      report.rejected_steps(rejected);
-      report.commands(static_cast<std::uint32_t>(ack.issued().size()));
-      report.compute_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
-      ack.reports().push_back(report);
-      if (upstream_) ForwardUpstream(ack);
-      ack_writer_->Write(ack);
-      if (report.status() == msg::ACK_ERROR) {
-        PublishStatus(msg::STATE_ERROR, k, report.detail());
+      const msg::AckStatus status = ExecuteStep(k);
+      ack_writer_->Write(ack_);
+      if (status == msg::ACK_ERROR) {
+        PublishStatus(msg::STATE_ERROR, k, ack_.reports().front().detail());
         // Wait for the orchestrator to end the run (it has our error).
         try {
           WaitFor([] { return false; }, "the end of the run");

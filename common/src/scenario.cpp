@@ -42,8 +42,8 @@ PlanetParams ParsePlanet(const config::Node& root) {
 TimeParams ParseTime(const config::Node& root) {
   TimeParams t;
   const auto node = root.Child("time");
-  const double dt = node.Number("dt_s", {1e-6, 10.0});
-  t.dt = FromSeconds(dt);
+  const double dt = node.Number("dt_s", {kMinStepS, kMaxStepS});
+  t.dt = StepFromSeconds(dt);
   t.max_time = FromSeconds(node.Number("max_time_s", {0.0, 1e7, true, false}));
   node.Finish();
   return t;

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cerrno>
@@ -37,6 +38,7 @@
 #include "edl_idl/terrain.h"
 #include "edl_idl/terrainPubSubTypes.h"
 #include "dynamics_node.hpp"
+#include "in_process.hpp"
 #include "scenario_check.hpp"
 
 namespace edl::orch {
@@ -45,11 +47,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// Fixed-format numbers: the same double always prints the same bytes.
+// Fixed-format numbers: the same double always prints the same bytes, those
+// of printf's "%.12g" (std::to_chars with a precision is specified to give
+// exactly them, and is several times faster: it was a third of an in-process
+// Pathfinder case).
 void Num(std::string& line, double v) {
   char buf[40];
-  const int n = std::snprintf(buf, sizeof buf, "%.12g", v);
-  line.append(buf, static_cast<std::size_t>(n > 0 ? n : 0));
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 12);
+  line.append(buf, r.ptr);
 }
 
 // A CSV file whose every write is checked: a full disk or an I/O error
@@ -135,9 +140,12 @@ struct Orchestrator::Impl {
   RunParams params;
   std::shared_ptr<SimClock> clock = std::make_shared<SimClock>();
   std::shared_ptr<spdlog::logger> log;
-  std::unique_ptr<dds::Participant> participant;
+  std::unique_ptr<dds::Participant> participant;  // null in process with run.publish: none
   std::unique_ptr<dds::Waiter> waiter;
+  std::unique_ptr<InProcessServices> host;  // the services, when hosted in process
+  Publish publish{Publish::kAll};
   ~Impl() {
+    host.reset();  // before the participant its writers live on
     if (participant) participant->listener().SetOnLost(nullptr);
     if (summary_fd >= 0) ::close(summary_fd);
   }
@@ -246,8 +254,10 @@ struct Orchestrator::Impl {
       std::lock_guard<std::mutex> lock(lost_mutex);
       if (stop && !stop_reason.empty()) return stop_reason;
     }
-    for (const std::string& p : participant->listener().TakeLost()) {
-      if (p.rfind("edl-", 0) == 0) return "lost service " + p.substr(4) + " (its DDS participant disappeared)";
+    if (participant && !host) {
+      for (const std::string& p : participant->listener().TakeLost()) {
+        if (p.rfind("edl-", 0) == 0) return "lost service " + p.substr(4) + " (its DDS participant disappeared)";
+      }
     }
     {
       std::lock_guard<std::mutex> lock(lost_mutex);
@@ -306,6 +316,22 @@ struct Orchestrator::Impl {
     config::Document doc = config::LoadText(opt.scenario_yaml, opt.scenario_path);
     params = ParseRunParams(config::RootOf(doc));
     if (opt.rate >= 0) params.rate = opt.rate;
+    publish = ParsePublish(config::RootOf(doc));
+    if (opt.in_process) {
+      // One participant for the whole process, only for the public topics.
+      if (publish != Publish::kNone) {
+        participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator", opt.run_id);
+      }
+      InProcessServices::Options ho;
+      ho.run_id = opt.run_id;
+      ho.out_dir = opt.out_dir;
+      ho.log_dir = opt.log_file.empty() ? std::string() : fs::path(opt.log_file).parent_path().string();
+      ho.participant = participant.get();
+      host = std::make_unique<InProcessServices>(ho);
+      states = dyn::InitialBodyStates(dyn::ParseDynamicsConfig(config::RootOf(doc)), opt.run_id);
+      OpenOutputs();
+      return;
+    }
     participant = std::make_unique<dds::Participant>(opt.domain_id, "edl-orchestrator", opt.run_id);
     participant->listener().SetOnLost([w = waiter.get()] { w->Notify(); });
     tick_w = std::make_unique<dds::Writer<msg::Tick, msg::TickPubSubType>>(*participant, topics::kTick, qos::kStepWriter);
@@ -354,7 +380,47 @@ struct Orchestrator::Impl {
     return missing;
   }
 
+  // In process: configure the hosted services from the same resolved text
+  // the RunConfig would carry; a failure reads as it does over DDS.
+  bool StartupInProcess() {
+    config::Document doc = config::LoadText(opt.scenario_yaml, "<run config>");
+    for (Service s : kSteppedServices) {
+      auto& r = services[static_cast<std::uint8_t>(s)];
+      r.name = std::string(ServiceName(s));
+      r.host = HostName();
+      r.pid = static_cast<int>(::getpid());
+      r.seen = true;
+      r.state = msg::STATE_STARTING;
+    }
+    try {
+      host->Configure(config::RootOf(doc), params.seed);
+    } catch (const ServiceError& e) {
+      auto& r = services[static_cast<std::uint8_t>(e.service)];
+      r.state = msg::STATE_ERROR;
+      r.detail = e.what();
+      Fail("start-up failed: service " + r.name + " failed: " + e.what());
+      return false;
+    }
+    for (auto& [id, r] : services) r.state = msg::STATE_READY;
+    return true;
+  }
+
+  void EndInProcess() {
+    if (!host) return;
+    for (auto& [id, r] : services) {
+      if (r.state == msg::STATE_ERROR) continue;
+      r.state = status == "ok" ? msg::STATE_STOPPED : msg::STATE_ERROR;
+      r.detail = status == "ok" ? "" : "run aborted: " + error;
+    }
+    try {
+      host->End(status == "ok", error);
+    } catch (const std::exception& e) {
+      Fail(std::string("at the end of the run: ") + e.what());
+    }
+  }
+
   bool Startup() {
+    if (host) return StartupInProcess();
     msg::RunConfig rc;
     rc.run_id(opt.run_id);
     rc.seed(params.seed);
@@ -574,6 +640,25 @@ struct Orchestrator::Impl {
       tick.prev_terrain(unrecorded.terrain);
       tick.prev_altimeters(unrecorded.altimeters);
       const auto tick_sent = Clock::now();
+      std::vector<msg::StepAck> step_acks;
+      if (host) {
+        // In process: the services run step k here, in protocol order.
+        if (stop) {
+          Fail("step " + std::to_string(k) + ": " + CheckHealth());
+          return;
+        }
+        Beat();
+        RecordPending();
+        step_acks = host->Step(k, tick);
+        for (auto& a : step_acks) {
+          for (const auto& r : a.reports()) {
+            if (r.status() != msg::ACK_ERROR) continue;
+            auto& rec = services[r.service()];
+            rec.state = msg::STATE_ERROR;
+            rec.detail = r.detail();
+          }
+        }
+      } else {
       tick_w->Write(tick);
       RecordPending();  // step k-1, while the services compute step k
       const auto all_acked = [&] {
@@ -592,16 +677,16 @@ struct Orchestrator::Impl {
         error += " (no acknowledgement of step " + std::to_string(k) + " on: " + missing + ")";
         return;
       }
+      // Service order, so the timeline does not depend on arrival order.
+      for (auto& a : acks) {
+        step_acks.push_back(a->TakeFirst(k));
+        a->EraseBefore(k + 1);
+      }
+      }
       const double step_wall = std::chrono::duration<double>(Clock::now() - tick_sent).count();
       if (step_wall > slowest_step_s) {
         slowest_step_s = step_wall;
         slowest_step = k;
-      }
-      // Service order, so the timeline does not depend on arrival order.
-      std::vector<msg::StepAck> step_acks;
-      for (auto& a : acks) {
-        step_acks.push_back(a->TakeFirst(k));
-        a->EraseBefore(k + 1);
       }
       StepData d;
       pending_commands = 0;
@@ -634,12 +719,12 @@ struct Orchestrator::Impl {
         for (const auto& c : a.issued()) {
           if (c.kind() != msg::CMD_SET_STEP || c.target() != static_cast<std::uint8_t>(Service::kOrchestrator)) continue;
           const double v = c.value();
-          const double ns = v * 1e9;
-          if (!std::isfinite(v) || ns < 1.0 || ns > 9.2e18) {
-            Fail("step " + std::to_string(k) + ": set_step command with a step of " + std::to_string(v) + " s");
+          if (!StepInRange(v)) {
+            Fail("step " + std::to_string(k) + ": set_step command with a step of " + std::to_string(v) +
+                 " s (a step must be between 1e-06 and 10 s)");
             continue;
           }
-          next_dt = static_cast<SimTimeNs>(std::llround(ns));
+          next_dt = StepFromSeconds(v);
           dt_change = "dt " + std::to_string(ToSeconds(dt)) + " s -> " + std::to_string(ToSeconds(next_dt)) +
                       " s (issued at step " + std::to_string(c.issued_step()) + ", effective step " +
                       std::to_string(c.effective_step()) + ")";
@@ -822,13 +907,14 @@ int Orchestrator::Run() {
     m.Setup();
     m.log->info("run {} on DDS domain {}", m.opt.run_id, m.opt.domain_id);
     if (m.Startup()) {
-      m.SendControl(msg::RUN_START, "");
+      if (m.control_w) m.SendControl(msg::RUN_START, "");
       m.Loop();
       m.loop_end = Clock::now();
     }
   } catch (const std::exception& e) {
     m.Fail(e.what());
   }
+  m.EndInProcess();
   try {
     if (m.control_w) m.SendControl(m.status == "ok" ? msg::RUN_STOP : msg::RUN_ABORT, m.error);
     if (m.waiter) {

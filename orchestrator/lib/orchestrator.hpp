@@ -26,6 +26,9 @@ struct OrchestratorOptions {
   // step, every wait slice, pacing sleeps), so `edl` can tell a stopped or
   // hung orchestrator from a slow step and kill it.
   int heartbeat_fd{-1};
+  // Host the five services on this thread (in_process.hpp) instead of
+  // running the step protocol over DDS with separate service processes.
+  bool in_process{false};
 };
 
 class Orchestrator {

@@ -1,5 +1,7 @@
 #include "scenario_check.hpp"
 
+#include "edl/node.hpp"
+
 #include <algorithm>
 
 #include "dynamics_node.hpp"
@@ -24,6 +26,7 @@ RunParams ParseRunParams(const config::Node& root) {
     const std::string spin = run->OneOf("idle_spin", {"auto", "on", "off"}, "auto");
     p.idle_spin = spin == "on" ? RunParams::IdleSpin::kOn : spin == "off" ? RunParams::IdleSpin::kOff : RunParams::IdleSpin::kAuto;
     p.startup_timeout_s = run->Number("startup_timeout_s", p.startup_timeout_s, config::kPositive);
+    p.publish = ParsePublish(root);
     run->Finish();
   }
   const config::Node end = root.Child("end");

@@ -8,6 +8,7 @@
 
 #include "edl/config.hpp"
 #include "edl/scenario.hpp"
+#include "edl/topics.hpp"
 
 namespace edl::orch {
 
@@ -22,6 +23,7 @@ struct RunParams {
   // Paced runs: keep every CPU busy with SCHED_IDLE spinners so that a wake-up
   // never waits for a CPU to leave its idle state (docs/performance.md).
   enum class IdleSpin { kAuto, kOn, kOff } idle_spin{IdleSpin::kAuto};
+  Publish publish{Publish::kAll};  // run.publish: public topics for outside subscribers
   double step_timeout_s{10.0};    // a step not acknowledged in this wall time fails the run
   double startup_timeout_s{30.0};
   EndCondition end{EndCondition::kTouchdown};

@@ -28,6 +28,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 namespace edl::dds {
@@ -127,13 +128,52 @@ class CheckedType final : public PubSub {
   }
 };
 
-// Typed writer. PubSub is the fastddsgen <T>PubSubType.
+// In-process delivery between nodes hosted on one thread (`edl run
+// --single-process`, batch cases): a writer on the bus appends a copy of each
+// sample to the queue of the topic's local subscriber, whose inbox takes it on
+// its next drain. No locks: hosted nodes all run on the host's one thread.
+class LocalBus {
+ public:
+  // The queue of a topic's local subscriber (created on first call).
+  template <class T>
+  std::vector<T>& Subscribe(const std::string& topic) {
+    auto& e = topics_[topic];
+    if (!e.queue) {
+      e.queue = std::make_shared<std::vector<T>>();
+      e.type = &typeid(T);
+    }
+    if (*e.type != typeid(T)) throw DdsError("local bus: topic " + topic + " subscribed with two types");
+    return *std::static_pointer_cast<std::vector<T>>(e.queue);
+  }
+  // The subscriber's queue, or nullptr if nobody subscribed to the topic.
+  template <class T>
+  std::vector<T>* Find(const std::string& topic) {
+    const auto it = topics_.find(topic);
+    if (it == topics_.end() || *it->second.type != typeid(T)) return nullptr;
+    return std::static_pointer_cast<std::vector<T>>(it->second.queue).get();
+  }
+
+ private:
+  struct Entry {
+    std::shared_ptr<void> queue;
+    const std::type_info* type{nullptr};
+  };
+  std::map<std::string, Entry> topics_;
+};
+
+// Typed writer. PubSub is the fastddsgen <T>PubSubType. It writes to a DDS
+// topic, to a local bus, to both or (disabled: a public topic the run does not
+// publish) to neither.
 template <class T, class PubSub>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic, const std::string& profile) : p_(&p), topic_(topic) {
-    fdds::Topic* t = p.GetTopic(topic, new CheckedType<PubSub>());
-    writer_ = p.publisher()->create_datawriter_with_profile(t, profile);
+  Writer(Participant& p, const std::string& topic, const std::string& profile) : Writer(&p, topic, profile, nullptr) {}
+  // p == nullptr: no DDS writer; bus == nullptr: no local delivery.
+  Writer(Participant* p, const std::string& topic, const std::string& profile, LocalBus* bus)
+      : p_(p), bus_(bus), topic_(topic) {
+    if (p_ == nullptr) return;
+    fdds::Topic* t = p_->GetTopic(topic, new CheckedType<PubSub>());
+    writer_ = p_->publisher()->create_datawriter_with_profile(t, profile);
     if (writer_ == nullptr) {
       throw DdsError("cannot create writer for topic " + topic + " with QoS profile " + profile);
     }
@@ -145,26 +185,37 @@ class Writer {
   Writer& operator=(const Writer&) = delete;
 
   void Write(const T& sample) {
+    Local(sample);
+    if (writer_ == nullptr) return;
     T copy = sample;  // DataWriter::write takes a non-const pointer
     if (!writer_->write(&copy)) {
       throw DdsError("write failed on topic " + topic_);
     }
   }
   void Write(T& sample) {
+    Local(sample);
+    if (writer_ == nullptr) return;
     if (!writer_->write(&sample)) {
       throw DdsError("write failed on topic " + topic_);
     }
   }
   int Matched() const {
+    if (writer_ == nullptr) return 0;
     fdds::PublicationMatchedStatus st;
     writer_->get_publication_matched_status(st);
     return st.current_count;
   }
+  bool on_dds() const { return writer_ != nullptr; }
   const std::string& topic() const { return topic_; }
   fdds::DataWriter* get() const { return writer_; }
 
  private:
+  void Local(const T& sample) {
+    if (bus_ == nullptr) return;
+    if (std::vector<T>* q = bus_->Find<T>(topic_)) q->push_back(sample);
+  }
   Participant* p_;
+  LocalBus* bus_;
   std::string topic_;
   fdds::DataWriter* writer_{nullptr};
 };
@@ -222,17 +273,27 @@ template <class T, class PubSub>
 class StepInbox {
  public:
   StepInbox(Participant& p, const std::string& topic, const std::string& profile, std::string run_id)
-      : reader_(p, topic, profile), run_id_(std::move(run_id)) {}
+      : reader_(std::make_unique<Reader<T, PubSub>>(p, topic, profile)), run_id_(std::move(run_id)) {}
+  // An inbox fed by the local bus (hosted nodes), with no DDS reader.
+  StepInbox(LocalBus& bus, const std::string& topic, std::string run_id)
+      : local_(&bus.Subscribe<T>(topic)), run_id_(std::move(run_id)) {}
 
   // Moves everything available into the buffer. Returns samples taken.
   std::size_t Drain() {
-    return reader_.TakeAll([this](const T& s) {
+    const auto put = [this](const T& s) {
       if (s.run_id() != run_id_) {
         ++foreign_;
         return;
       }
       by_step_[s.step()].push_back(s);
-    });
+    };
+    if (local_ != nullptr) {
+      const std::size_t n = local_->size();
+      for (const T& s : *local_) put(s);
+      local_->clear();
+      return n;
+    }
+    return reader_->TakeAll(put);
   }
   // Samples of step k received so far (never null: empty if none).
   const std::vector<T>* At(std::uint64_t step) const {
@@ -262,10 +323,13 @@ class StepInbox {
   // Forgets steps before k.
   void EraseBefore(std::uint64_t step) { by_step_.erase(by_step_.begin(), by_step_.lower_bound(step)); }
   std::uint64_t foreign_samples() const { return foreign_; }
-  Reader<T, PubSub>& reader() { return reader_; }
+  bool local() const { return local_ != nullptr; }
+  // The DDS reader (not for a local inbox).
+  Reader<T, PubSub>& reader() { return *reader_; }
 
  private:
-  Reader<T, PubSub> reader_;
+  std::unique_ptr<Reader<T, PubSub>> reader_;
+  std::vector<T>* local_{nullptr};
   std::string run_id_;
   std::map<std::uint64_t, std::vector<T>> by_step_;
   std::uint64_t foreign_{0};

@@ -8,8 +8,12 @@
 //      node acknowledges k;
 //   5. on RunControl STOP/ABORT, on the loss of the orchestrator, or on
 //      SIGINT/SIGTERM: report STOPPED (or ERROR) and return.
-// A node is a class; its process main is a few lines, and `edl run
-// --single-process` hosts every node on threads of one process.
+// A node is a class; its process main is a few lines. Hosted (`edl run
+// --single-process`, batch cases), the same node runs without its lifecycle
+// loop: the in-process host (orchestrator/lib/in_process.hpp) calls
+// HostedConfigure, then HostedStep for each step in protocol order on one
+// thread, handing it the tick or its upstream's acknowledgement directly, and
+// HostedEnd; no DDS carries the step protocol.
 #pragma once
 
 #include <atomic>
@@ -38,7 +42,16 @@ struct NodeOptions {
   std::string log_file;  // empty: log to stderr
   std::string out_dir;   // the run's output folder on this host; empty: the service writes no files
   double startup_timeout_s{30.0};
+  // Hosted in process: no lifecycle over DDS; public topics (if the scenario's
+  // run.publish asks for them) go out on the host's participant (nullptr: none),
+  // internal topics (terrain patches) over the host's local bus.
+  bool hosted{false};
+  dds::Participant* shared_participant{nullptr};
+  dds::LocalBus* bus{nullptr};
 };
+
+// The scenario's `run.publish` (all | states | none; default all).
+Publish ParsePublish(const config::Node& scenario);
 
 // Thrown inside Step() when the run is aborted while a node waits.
 class RunAborted : public std::runtime_error {
@@ -58,6 +71,17 @@ class ServiceNode {
   // Thread-safe: asks Run() to stop at the next opportunity.
   void RequestStop();
   Service service() const { return service_; }
+
+  // In-process hosting (see the top of this file); throws on failure.
+  void HostedConfigure(const config::Node& scenario, std::uint64_t seed);
+  // Runs step k: on `tick` (a ticked service) or on its upstream's
+  // acknowledgement of k (moved from; a service with an upstream), with the
+  // commands issued at step k-1 (those addressed to this service are its
+  // Commands()). Returns the acknowledgement, as the DDS loop would send it.
+  msg::StepAck& HostedStep(std::uint64_t k, const msg::Tick* tick, msg::StepAck* upstream,
+                           const std::vector<msg::Command>& issued_before);
+  // Ends a hosted run: OnStop() and the final status.
+  void HostedEnd(bool ok, const std::string& detail);
 
  protected:
   // Parse this service's part of the scenario, build its models and create its
@@ -80,9 +104,17 @@ class ServiceNode {
 
   // Helpers for Configure(): create a step-indexed inbox / a writer and
   // register the number of peers it must match before READY.
+  // A topic that exists only for outside subscribers (no reader inside the
+  // simulator, topics.hpp) is published only if run.publish says so.
   template <class T, class P>
   std::unique_ptr<dds::StepInbox<T, P>> MakeInbox(const std::string& topic, const std::string& profile,
                                                   int expected_writers) {
+    if (options_.hosted) {
+      auto inbox = std::make_unique<dds::StepInbox<T, P>>(*options_.bus, topic, options_.run_id);
+      auto* raw = inbox.get();
+      local_drains_.push_back([raw] { raw->Drain(); });
+      return inbox;
+    }
     auto inbox = std::make_unique<dds::StepInbox<T, P>>(*participant_, topic, profile, options_.run_id);
     waiter_->AddInbox(*inbox);
     auto* raw = inbox.get();
@@ -92,6 +124,15 @@ class ServiceNode {
   template <class T, class P>
   std::unique_ptr<dds::Writer<T, P>> MakeWriter(const std::string& topic, const std::string& profile,
                                                 int expected_readers) {
+    const bool public_only = PublicOnly(topic);
+    if (public_only && !Publishes(publish_, topic)) {
+      return std::make_unique<dds::Writer<T, P>>(nullptr, topic, profile, nullptr);  // disabled
+    }
+    if (options_.hosted) {
+      // Public topics on the host's participant; internal ones on the bus.
+      return std::make_unique<dds::Writer<T, P>>(public_only ? participant_ : nullptr, topic, profile,
+                                                 public_only ? nullptr : options_.bus);
+    }
     auto w = std::make_unique<dds::Writer<T, P>>(*participant_, topic, profile);
     auto* raw = w.get();
     match_checks_.push_back({topic + " (writer)", expected_readers, [raw] { return raw->Matched(); }});
@@ -111,9 +152,9 @@ class ServiceNode {
   const msg::StepAck& UpstreamAck() const { return upstream_ack_; }
 
   // The body states of the current step k, carried by the tick.
-  const std::vector<msg::BodyState>& Bodies() const { return tick_.bodies(); }
+  const std::vector<msg::BodyState>& Bodies() const { return tick_ptr_->bodies(); }
   // The tick itself (with the relayed outputs of step k-1).
-  const msg::Tick& CurrentTick() const { return tick_; }
+  const msg::Tick& CurrentTick() const { return *tick_ptr_; }
 
   // Commands that take effect at the current step k and are addressed to this
   // service (waits until all commands the tick announced have arrived).
@@ -127,7 +168,7 @@ class ServiceNode {
   const std::string& run_id() const { return options_.run_id; }
   const std::string& out_dir() const { return options_.out_dir; }
   spdlog::logger& log() { return *logger_; }
-  dds::Participant& participant() { return *participant_; }
+  Publish publish() const { return publish_; }
   const std::shared_ptr<SimClock>& clock() { return clock_; }
 
  private:
@@ -136,6 +177,12 @@ class ServiceNode {
     int expected;
     std::function<int()> matched;
   };
+  static bool PublicOnly(const std::string& topic);
+  // Reads run.publish and makes the writers that depend on it.
+  void SetUpPublishing(const config::Node& scenario);
+  // Computes step k from CurrentTick(), UpstreamAck() and Commands() into
+  // Ack(); returns the status of this service's report.
+  msg::AckStatus ExecuteStep(std::uint64_t k);
   void ForwardUpstream(msg::StepAck& ack);
   void CallOnStop();
   void PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail);
@@ -147,7 +194,12 @@ class ServiceNode {
   NodeOptions options_;
   std::shared_ptr<SimClock> clock_;
   std::shared_ptr<spdlog::logger> logger_;
-  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Participant> owned_participant_;
+  dds::Participant* participant_{nullptr};  // owned, the host's, or none (hosted, publish none)
+  Publish publish_{Publish::kAll};
+  std::vector<std::function<void()>> local_drains_;  // hosted inboxes
+  bool running_reported_{false};
+  bool has_upstream_{false};  // some service's acknowledgement goes to us (AckConsumer)
   std::unique_ptr<dds::Waiter> waiter_;
   std::unique_ptr<dds::Writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>> status_writer_;
   std::unique_ptr<dds::Writer<msg::StepAck, msg::StepAckPubSubType>> ack_writer_;
@@ -167,6 +219,7 @@ class ServiceNode {
   std::uint32_t event_sequence_{0};
   std::uint64_t current_step_{0};
   msg::Tick tick_;
+  const msg::Tick* tick_ptr_{&tick_};
   msg::StepAck ack_;
   msg::StepAck upstream_ack_;
   std::unique_ptr<dds::StepInbox<msg::StepAck, msg::StepAckPubSubType>> upstream_;

@@ -113,6 +113,29 @@ inline const std::vector<TopicWiring>& Wiring() {
   return w;
 }
 
+// Which public topics a run publishes for outside subscribers
+// (`run.publish`). Inside the simulator nothing but the commands (and the
+// terrain patches of `transport: dds`) is read from topics, so this never
+// changes a result: every output also travels in the step acknowledgements.
+//   all:    every per-topic sample, events, commands, service status;
+//   states: edl/body/state only (a visualiser following the vehicle);
+//   none:   nothing (a batch case: no DDS participant at all in process).
+enum class Publish : std::uint8_t { kAll, kStates, kNone };
+inline constexpr std::string_view PublishName(Publish p) {
+  switch (p) {
+    case Publish::kAll: return "all";
+    case Publish::kStates: return "states";
+    case Publish::kNone: return "none";
+  }
+  return "?";
+}
+// True if a topic that exists only for outside subscribers is published.
+inline bool Publishes(Publish p, std::string_view topic) {
+  if (p == Publish::kAll) return true;
+  if (p == Publish::kStates) return topic == topics::kBodyState;
+  return false;
+}
+
 // Number of subscribers the wiring gives a topic (what its writer must match).
 inline int SubscriberCount(std::string_view topic) {
   for (const auto& t : Wiring()) {

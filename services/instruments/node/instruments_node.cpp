@@ -18,7 +18,7 @@ InstrumentsConfig ParseInstrumentsConfig(const config::Node& root) {
   const auto bodies = ListBodies(root);
   cfg.body_count = bodies.size();
   cfg.reference_radius = ParsePlanet(root).reference_radius;
-  cfg.server = terrain::ParseTerrainServer(root, static_cast<double>(ParseTime(root).dt) * 1e-9);
+  cfg.server = terrain::ParseTerrainServer(root, ToSeconds(ParseTime(root).dt));
   const auto node = root.OptionalChild("instruments");
   if (!node) return cfg;
   std::uint32_t id = 1;
@@ -228,7 +228,7 @@ bool InstrumentsNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs /*dt*/) {
       const Quat q_PB = Quat(h->q_PB()[0], h->q_PB()[1], h->q_PB()[2], h->q_PB()[3]).normalized();
       b_L = R_PL.transpose() * (q_PB * u.setup.pointing.boresight_B);
     }
-    const double ts = static_cast<double>(t) * 1e-9;
+    const double ts = ToSeconds(t);
     if (u.setup.has_jump && ts >= u.setup.jump_t) {
       const double c = std::cos(u.setup.jump_tilt), sn = std::sin(u.setup.jump_tilt);
       b_L = Vec3(c * b_L.x() + sn * b_L.z(), b_L.y(), -sn * b_L.x() + c * b_L.z());

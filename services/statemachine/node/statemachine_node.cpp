@@ -75,7 +75,7 @@ std::vector<Action> ParseActions(const config::Node& parent, const std::string& 
       if (act.command == "set_step") {
         // [s] the new major step, from the step after the one issuing it.
         act.target = a.String("target", "");
-        act.value = a.Number("value", {1e-6, 10.0, false, false});
+        act.value = a.Number("value", {kMinStepS, kMaxStepS, false, false});
       } else if (act.command == "throttle") {
         act.target = a.String("target");
         act.value = a.Number("value", {0.0, 1.0, false, false});

@@ -52,7 +52,7 @@ TerrainServiceConfig ParseTerrainConfig(const config::Node& root, std::uint64_t 
   cfg.stack = std::make_shared<TerrainStack>();
   const config::Node t = root.Child("terrain");
   const std::string model = t.OneOf("model", {"sphere", "plane", "dem", "reference", "synthetic"});
-  cfg.server = ParseTerrainServer(root, static_cast<double>(ParseTime(root).dt) * 1e-9);
+  cfg.server = ParseTerrainServer(root, ToSeconds(ParseTime(root).dt));
   const double R = cfg.planet.reference_radius;
   // Height of the surface above the reference sphere: `height_m`, or a
   // surface radius `radius_km` (e.g. the landing-site radius).
@@ -220,7 +220,7 @@ bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
                         Vec3(s.v_PB_P()[0], s.v_PB_P()[1], s.v_PB_P()[2]),
                         Quat(s.q_PB()[0], s.q_PB()[1], s.q_PB()[2], s.q_PB()[3])});
     }
-    server_->Step(k, static_cast<double>(t) * 1e-9, static_cast<double>(dt) * 1e-9, bodies);
+    server_->Step(k, ToSeconds(t), ToSeconds(dt), bodies);
     // Over DDS the acknowledgement says how many patch samples of step k the
     // instruments must have before they start k.
     if (dds_sink_ != nullptr) Ack().terrain_server().push_back(dds_sink_->Status(k));

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "edl/scenario.hpp"
+#include "edl/time.hpp"
 
 namespace edl::terrain {
 
@@ -29,8 +30,9 @@ std::optional<TerrainServerConfig> ParseTerrainServer(const config::Node& root, 
   SchedulerConfig& q = c.scheduler;
   q.tile_slots = static_cast<std::uint32_t>(s->Integer("tile_slots", q.tile_slots, 1, 4000));
   q.budget_px_per_step = static_cast<std::uint64_t>(s->Integer("budget_px_per_step", static_cast<std::int64_t>(q.budget_px_per_step), 1, std::int64_t{1} << 40));
-  // The latency in whole steps of the run's major step.
-  q.latency_steps = static_cast<std::uint64_t>(std::ceil(o.latency / dt - 1e-9));
+  // The latency in whole steps of the scenario's major step (the terrain
+  // server recomputes it with the step in force at each step).
+  q.latency_steps = StepsCovering(o.latency, FromSeconds(dt));
   // Read by the terrain alone (ParseNominal): only its Oracle uses them.
   s->Claim("nominal");
   s->Claim("use_nominal");

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "edl/time.hpp"
+
 namespace edl::terrain {
 
 namespace {
@@ -78,12 +80,15 @@ TerrainServer::StepResult TerrainServer::Step(std::uint64_t k, double t, double 
     backups.push_back(oracle_.BackupWindow(*b, p));
     backup_ok.push_back(oracle_.BackupCovers(scheduler_.Resident(i), *b, p));
   }
+  // latency_s is simulated time: in steps of the step in force now, so a
+  // set_step command does not change it in seconds.
+  std::uint64_t latency_steps = StepsCovering(config_.oracle.latency, FromSeconds(dt));
   if (config_.paced_rate > 0.0 && have_gen_) {
     const double wall = (gen_ns_per_px_ + transport_ns_per_px_) * 1e-9 *
                         static_cast<double>(config_.scheduler.budget_px_per_step);
-    const auto steps = static_cast<std::uint64_t>(std::ceil(wall * config_.paced_rate / dt));
-    scheduler_.set_latency_steps(std::max(config_.scheduler.latency_steps, steps));
+    latency_steps = std::max(latency_steps, static_cast<std::uint64_t>(std::ceil(wall * config_.paced_rate / dt)));
   }
+  scheduler_.set_latency_steps(latency_steps);
   const PatchScheduler::StepPlan plan = scheduler_.Step(k, t, dt, needs, backups, backup_ok);
   StepResult r;
   for (const PatchKey& key : plan.generate) {
