@@ -170,7 +170,7 @@ void PatchBufferWriter::Write(std::uint32_t slot, const Patch& patch, SlotRole r
   s->col0 = patch.key.col0;
   s->uploaded_step = uploaded_step;
   s->step = patch.step;
-  std::memcpy(reinterpret_cast<char*>(s) + sizeof(SlotHeader), patch.height.data(), n * sizeof(float));
+  if (n > 0) std::memcpy(reinterpret_cast<char*>(s) + sizeof(SlotHeader), patch.height.data(), n * sizeof(float));
   s->seq.store(seq + 2, std::memory_order_release);
 }
 
@@ -241,8 +241,12 @@ bool PatchBufferReader::TryRead(std::uint32_t slot, SlotCopy& out) const {
     return false;  // torn header (the sequence check would fail too)
   }
   out.patch.height.resize(static_cast<std::size_t>(n));
-  std::memcpy(out.patch.height.data(), reinterpret_cast<const char*>(s) + sizeof(SlotHeader),
-              static_cast<std::size_t>(n) * sizeof(float));
+  // An empty slot has no heights and its vector no storage: memcpy of a null
+  // pointer is undefined even for zero bytes (UBSan, tools/sanitize.sh asan).
+  if (n > 0) {
+    std::memcpy(out.patch.height.data(), reinterpret_cast<const char*>(s) + sizeof(SlotHeader),
+                static_cast<std::size_t>(n) * sizeof(float));
+  }
   std::atomic_thread_fence(std::memory_order_acquire);
   if (s->seq.load(std::memory_order_relaxed) != s1) return false;
   out.patch.key = PatchKey{h.level, h.row0, h.col0, h.rows, h.cols};
