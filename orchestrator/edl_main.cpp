@@ -403,6 +403,14 @@ int RunScenario(const RunArgs& a) {
   pid_t orch_pid = -1;
   try {
     SpawnSpec svc;
+    // A paced run: every service takes SCHED_FIFO and locks its memory at
+    // start-up, before its DDS participant (RunServiceMain).
+    const double rate = a.rate >= 0 ? a.rate : params.rate;
+    if (rate > 0 && params.realtime != edl::orch::RunParams::Realtime::kOff) {
+      ::setenv(edl::kRealtimeEnv, std::to_string(params.rt_priority).c_str(), 1);
+    } else {
+      ::unsetenv(edl::kRealtimeEnv);
+    }
     svc.keep_fds = {lease->fd(), out_lock};
     for (edl::Service s : edl::kSteppedServices) {
       const std::string name(edl::ServiceName(s));

@@ -6,6 +6,7 @@
 #include "edl/sys.hpp"
 
 #include <csignal>
+#include <cstdlib>
 #include <pthread.h>
 #include <thread>
 #include <unistd.h>
@@ -458,9 +459,16 @@ int RunServiceMain(int argc, char** argv, Service service,
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // A paced run (`edl run` says so): SCHED_FIFO and locked memory before the
+  // node's participant exists, so that the DDS threads inherit the policy.
+  std::string realtime;
+  if (const char* prio = std::getenv(kRealtimeEnv); prio != nullptr && *prio != '\0') {
+    realtime = ApplyRealtime(std::atoi(prio)).detail;
+  }
   std::unique_ptr<ServiceNode> node;
   try {
     node = make(opt);
+    if (!realtime.empty()) node->logger().info("paced run: {}", realtime);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 1;

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <fcntl.h>
 #include <sys/socket.h>
 #include <filesystem>
@@ -183,10 +184,31 @@ struct Orchestrator::Impl {
   std::vector<msg::BodyState> unrecorded_states;
   StepData unrecorded;
   bool has_unrecorded{false};
-  void RecordPending() {
-    if (!has_unrecorded) return;
-    has_unrecorded = false;
-    RecordStep(unrecorded_states, unrecorded);
+  // overrun_policy skip: steps not recorded yet, oldest first (rows are
+  // written in step order, so once there is a backlog every step joins it).
+  std::deque<std::pair<std::vector<msg::BodyState>, StepData>> backlog;
+  // Records the last completed step, or (skip, `late`) defers it; when on
+  // time again, writes a few deferred steps per step.
+  void RecordPending(bool late = false) {
+    if (has_unrecorded) {
+      has_unrecorded = false;
+      if (params.overrun_policy == RunParams::OverrunPolicy::kSkip && (late || !backlog.empty())) {
+        backlog.emplace_back(std::move(unrecorded_states), std::move(unrecorded));
+        ++deferred_steps;
+      } else {
+        RecordStep(unrecorded_states, unrecorded);
+      }
+    }
+    for (int i = 0; i < (late ? 0 : 8) && !backlog.empty(); ++i) {
+      RecordStep(backlog.front().first, backlog.front().second);
+      backlog.pop_front();
+    }
+  }
+  void RecordBacklog() {
+    while (!backlog.empty()) {
+      RecordStep(backlog.front().first, backlog.front().second);
+      backlog.pop_front();
+    }
   }
 
   struct ServiceRecord {
@@ -223,6 +245,11 @@ struct Orchestrator::Impl {
   double slowest_step_s{0};       // longest wall time from a tick to its last acknowledgement
   std::uint64_t slowest_step{0};
   std::vector<std::pair<std::uint64_t, double>> late_steps;  // first 100 overruns: step, lateness [s]
+  std::vector<float> lateness;    // paced: every step's end minus its deadline [s] (negative: early)
+  std::uint64_t slips{0};         // paced steps whose tick went out after its due time (the previous one overran)
+  std::uint64_t deferred_steps{0};  // overrun_policy skip: steps recorded later than their turn
+  RealtimeResult realtime;        // paced: what ApplyRealtime could do for this process
+  bool realtime_applied{false};
   double peak_g{0}, peak_g_t{0}, peak_q{0}, peak_q_t{0};
   std::uint64_t total_rhs{0};
   std::string end_reason;
@@ -316,6 +343,12 @@ struct Orchestrator::Impl {
     config::Document doc = config::LoadText(opt.scenario_yaml, opt.scenario_path);
     params = ParseRunParams(config::RootOf(doc));
     if (opt.rate >= 0) params.rate = opt.rate;
+    if (params.rate > 0 && params.realtime != RunParams::Realtime::kOff) {
+      // Before any DDS participant: its threads inherit the policy.
+      realtime = ApplyRealtime(params.rt_priority);
+      realtime_applied = true;
+      log->info("paced at {} x real time: {}", params.rate, realtime.detail);
+    }
     publish = ParsePublish(config::RootOf(doc));
     if (opt.in_process) {
       // One participant for the whole process, only for the public topics.
@@ -604,6 +637,7 @@ struct Orchestrator::Impl {
     IdleSpinners spinners(params.idle_spin == RunParams::IdleSpin::kOn);
     const auto wall0 = Clock::now();
     loop_start = wall0;
+    bool behind = false;  // paced: this step's tick is late (the last step overran)
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
     for (std::uint64_t k = 0;; ++k) {
       if (k > 0) t += dt;
@@ -617,6 +651,8 @@ struct Orchestrator::Impl {
         const double due_ns = static_cast<double>(t) / params.rate;
         const auto due = due_ns >= 9.2e18 ? Clock::time_point::max()
                                           : wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(due_ns));
+        behind = k > 0 && Clock::now() > due;
+        if (behind) ++slips;
         // In slices of at most 100 ms: a slow rate still beats and still
         // honours a stop request.
         while (Clock::now() < due && !stop) {
@@ -648,7 +684,7 @@ struct Orchestrator::Impl {
           return;
         }
         Beat();
-        RecordPending();
+        RecordPending(behind);
         step_acks = host->Step(k, tick);
         for (auto& a : step_acks) {
           for (const auto& r : a.reports()) {
@@ -660,7 +696,7 @@ struct Orchestrator::Impl {
         }
       } else {
       tick_w->Write(tick);
-      RecordPending();  // step k-1, while the services compute step k
+      RecordPending(behind);  // step k-1, while the services compute step k
       const auto all_acked = [&] {
         for (const auto& a : acks) if (a->CountAt(k) == 0) return false;
         return true;
@@ -745,12 +781,13 @@ struct Orchestrator::Impl {
       if (params.rate > 0) {
         const auto deadline = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(t + dt) / params.rate));
         const auto now = Clock::now();
+        const double late = std::chrono::duration<double>(now - deadline).count();
+        lateness.push_back(static_cast<float>(late));
         if (now > deadline) {
           ++overruns;
-          const double late = std::chrono::duration<double>(now - deadline).count();
           max_lateness_s = std::max(max_lateness_s, late);
           if (late_steps.size() < 100) late_steps.push_back({k, late});
-          if (params.abort_on_overrun) {
+          if (params.overrun_policy == RunParams::OverrunPolicy::kAbort) {
             Fail("step " + std::to_string(k) + " overran its real-time deadline (overrun_policy: abort)");
             return;
           }
@@ -773,11 +810,15 @@ struct Orchestrator::Impl {
       }
       if (!end_reason.empty()) {
         AddEvent(k, t, "orchestrator", "run_end", end_reason);
+        RecordPending();
+        RecordBacklog();
         RecordStep(states, d);
         return;
       }
       if (params.time.max_time > 0 && t + dt >= params.time.max_time) {
         Fail("max_time_s reached at t = " + std::to_string(ToSeconds(t + dt)) + " s before the end condition");
+        RecordPending();
+        RecordBacklog();
         RecordStep(states, d);
         return;
       }
@@ -811,6 +852,29 @@ struct Orchestrator::Impl {
     nlohmann::json late = nlohmann::json::array();
     for (const auto& [step, s] : late_steps) late.push_back({{"step", step}, {"late_s", s}});
     j["late_steps"] = late;  // the first 100 overruns
+    j["slips"] = slips;
+    j["overrun_policy"] = params.overrun_policy == RunParams::OverrunPolicy::kAbort  ? "abort"
+                          : params.overrun_policy == RunParams::OverrunPolicy::kSkip ? "skip"
+                                                                                     : "count";
+    j["deferred_steps"] = deferred_steps;
+    if (lateness.empty()) {
+      j["lateness_s"] = nullptr;
+    } else {
+      // Nearest-rank percentiles of every paced step's end minus its deadline.
+      std::vector<float> v = lateness;
+      std::sort(v.begin(), v.end());
+      const auto rank = [&](double p) {
+        const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
+        return static_cast<double>(v[std::min(i, v.size() - 1)]);
+      };
+      j["lateness_s"] = {{"p50", rank(0.50)}, {"p99", rank(0.99)}, {"max", static_cast<double>(v.back())},
+                         {"steps", v.size()}};
+    }
+    if (realtime_applied) {
+      j["realtime"] = {{"sched_fifo", realtime.fifo}, {"memory_locked", realtime.locked}, {"detail", realtime.detail}};
+    } else {
+      j["realtime"] = nullptr;
+    }
     j["slowest_step"] = {{"step", slowest_step}, {"wall_s", slowest_step_s}};
     j["rhs_evals"] = total_rhs;
     const double loop_s = loop_start == Clock::time_point{} ? 0.0 : std::chrono::duration<double>(loop_end - loop_start).count();
@@ -929,6 +993,7 @@ int Orchestrator::Run() {
     }
     try {
       m.RecordPending();
+      m.RecordBacklog();
       m.FlushAll();
     } catch (const std::exception& e) {
       m.Fail(e.what());

@@ -21,7 +21,13 @@ RunParams ParseRunParams(const config::Node& root) {
   p.time = ParseTime(root);
   if (auto run = root.OptionalChild("run")) {
     p.rate = run->Number("rate", 0.0, config::kNonNegative);
-    p.abort_on_overrun = run->OneOf("overrun_policy", {"count", "abort"}, "count") == "abort";
+    const std::string policy = run->OneOf("overrun_policy", {"count", "skip", "abort"}, "count");
+    p.overrun_policy = policy == "abort"  ? RunParams::OverrunPolicy::kAbort
+                       : policy == "skip" ? RunParams::OverrunPolicy::kSkip
+                                          : RunParams::OverrunPolicy::kCount;
+    p.realtime = run->OneOf("realtime", {"auto", "off"}, "auto") == "off" ? RunParams::Realtime::kOff
+                                                                          : RunParams::Realtime::kAuto;
+    p.rt_priority = static_cast<int>(run->Integer("rt_priority", p.rt_priority, 1, 98));
     p.step_timeout_s = run->Number("step_timeout_s", p.step_timeout_s, config::kPositive);
     const std::string spin = run->OneOf("idle_spin", {"auto", "on", "off"}, "auto");
     p.idle_spin = spin == "on" ? RunParams::IdleSpin::kOn : spin == "off" ? RunParams::IdleSpin::kOff : RunParams::IdleSpin::kAuto;

@@ -19,7 +19,13 @@ struct RunParams {
   std::uint64_t seed{1};
   TimeParams time;
   double rate{0.0};               // 0 = as fast as possible; R = R x real time
-  bool abort_on_overrun{false};
+  // A paced step that ends after its deadline: counted; counted and the
+  // recording deferred while the run is behind (skip); or the run fails.
+  enum class OverrunPolicy { kCount, kSkip, kAbort } overrun_policy{OverrunPolicy::kCount};
+  // Paced runs: SCHED_FIFO at rt_priority and locked memory for every process
+  // of the run (auto: when paced; off: never).
+  enum class Realtime { kAuto, kOff } realtime{Realtime::kAuto};
+  int rt_priority{20};
   // Paced runs: keep every CPU busy with SCHED_IDLE spinners so that a wake-up
   // never waits for a CPU to leave its idle state (docs/performance.md).
   enum class IdleSpin { kAuto, kOn, kOff } idle_spin{IdleSpin::kAuto};

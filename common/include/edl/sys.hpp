@@ -12,4 +12,22 @@ std::string HostName();
 // Folder of the running executable (/proc/self/exe), or the working directory.
 std::filesystem::path ExecutableDir();
 
+// Real-time scheduling for a paced run: SCHED_FIFO at `priority` for the
+// calling thread (threads it creates afterwards inherit it, so call it before
+// the DDS participant exists) and mlockall(MCL_CURRENT | MCL_FUTURE), each
+// where permitted. Nothing is fatal: what could not be done is said in
+// `detail` ("SCHED_FIFO 10, memory locked" / "SCHED_FIFO not permitted
+// (EPERM), ..."). Under a sanitizer the memory is not locked (its shadow
+// memory is terabytes of reserved address space).
+struct RealtimeResult {
+  bool fifo{false};
+  bool locked{false};
+  std::string detail;
+};
+RealtimeResult ApplyRealtime(int priority);
+
+// The environment variable `edl run` sets for its service processes in a
+// paced run: the SCHED_FIFO priority they apply at start-up.
+inline constexpr char kRealtimeEnv[] = "EDL_REALTIME_PRIORITY";
+
 }  // namespace edl
