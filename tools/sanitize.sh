@@ -64,7 +64,13 @@ if [[ $mode == asan ]]; then
   # halt_on_error: the first report ends the process with exit code 1.
   # detect_stack_use_after_return and the init-order checks catch more than
   # the defaults; detect_leaks is LSan at exit.
-  export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:exitcode=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:strict_string_checks=1:print_summary=1"
+  # new_delete_type_mismatch=0: Fast DDS 2.9 deletes its StatisticsReaderImpl
+  # (64 bytes) and StatisticsWriterImpl objects through a base of another size
+  # inside libfastrtps (RTPSReader/RTPSWriter destructors), on every reader and
+  # writer a process deletes: every integration test failed on it. ASan cannot
+  # suppress this check per library, so it is off for the whole run (our code
+  # loses only this one check; docs/validation.md, "Sanitizers").
+  export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:exitcode=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:strict_string_checks=1:print_summary=1:new_delete_type_mismatch=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
   export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
   ctest_args=(--preset asan -j "$jobs")
