@@ -344,6 +344,11 @@ int ServiceNode::Run() {
     SetUpPublishing(root);
     Configure(root, seed);
     WaitMatched();
+    // A paced run (`edl run` sets the variable): real-time scheduling for
+    // every thread of this process, from now on (sys.hpp).
+    if (const char* prio = std::getenv(kRealtimeEnv); prio != nullptr && *prio != '\0') {
+      log().info("paced run: {}", ApplyRealtime(std::atoi(prio)).detail);
+    }
     PublishStatus(msg::STATE_READY, 0, "");
     log().info("ready on domain {}", options_.domain_id);
     while (true) {
@@ -459,16 +464,9 @@ int RunServiceMain(int argc, char** argv, Service service,
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  // A paced run (`edl run` says so): SCHED_FIFO and locked memory before the
-  // node's participant exists, so that the DDS threads inherit the policy.
-  std::string realtime;
-  if (const char* prio = std::getenv(kRealtimeEnv); prio != nullptr && *prio != '\0') {
-    realtime = ApplyRealtime(std::atoi(prio)).detail;
-  }
   std::unique_ptr<ServiceNode> node;
   try {
     node = make(opt);
-    if (!realtime.empty()) node->logger().info("paced run: {}", realtime);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 1;

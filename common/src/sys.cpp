@@ -1,6 +1,7 @@
 #include "edl/sys.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <pthread.h>
 #include <sched.h>
@@ -29,10 +30,26 @@ RealtimeResult ApplyRealtime(int priority) {
   RealtimeResult r;
   sched_param sp{};
   sp.sched_priority = priority;
-  const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-  r.fifo = e == 0;
-  r.detail = r.fifo ? "SCHED_FIFO " + std::to_string(priority)
-                    : std::string("SCHED_FIFO not permitted (") + std::strerror(e) + ")";
+  // Every thread of the process: sched_setscheduler on a thread id sets that
+  // thread's policy (Linux).
+  int failed = 0, done = 0, err = 0;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::atoi(t.path().filename().c_str()));
+    if (tid <= 0) continue;
+    if (::sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) {
+      ++done;
+    } else if (errno != ESRCH) {  // a thread that just ended is no failure
+      ++failed;
+      err = errno;
+    }
+  }
+  r.fifo = done > 0 && failed == 0;
+  if (r.fifo) {
+    r.detail = "SCHED_FIFO " + std::to_string(priority) + " (" + std::to_string(done) + " threads)";
+  } else {
+    r.detail = std::string("SCHED_FIFO not permitted (") + std::strerror(err != 0 ? err : EPERM) + ")";
+  }
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   r.detail += ", memory not locked (sanitizer build)";
 #else

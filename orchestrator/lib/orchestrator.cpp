@@ -343,12 +343,7 @@ struct Orchestrator::Impl {
     config::Document doc = config::LoadText(opt.scenario_yaml, opt.scenario_path);
     params = ParseRunParams(config::RootOf(doc));
     if (opt.rate >= 0) params.rate = opt.rate;
-    if (params.rate > 0 && params.realtime != RunParams::Realtime::kOff) {
-      // Before any DDS participant: its threads inherit the policy.
-      realtime = ApplyRealtime(params.rt_priority);
-      realtime_applied = true;
-      log->info("paced at {} x real time: {}", params.rate, realtime.detail);
-    }
+
     publish = ParsePublish(config::RootOf(doc));
     if (opt.in_process) {
       // One participant for the whole process, only for the public topics.
@@ -971,6 +966,12 @@ int Orchestrator::Run() {
     m.Setup();
     m.log->info("run {} on DDS domain {}", m.opt.run_id, m.opt.domain_id);
     if (m.Startup()) {
+      if (m.params.rate > 0 && m.params.realtime != RunParams::Realtime::kOff) {
+        // Paced: real-time scheduling from the first step (sys.hpp).
+        m.realtime = ApplyRealtime(m.params.rt_priority);
+        m.realtime_applied = true;
+        m.log->info("paced at {} x real time: {}", m.params.rate, m.realtime.detail);
+      }
       if (m.control_w) m.SendControl(msg::RUN_START, "");
       m.Loop();
       m.loop_end = Clock::now();

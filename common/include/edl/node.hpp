@@ -71,7 +71,6 @@ class ServiceNode {
   // Thread-safe: asks Run() to stop at the next opportunity.
   void RequestStop();
   Service service() const { return service_; }
-  spdlog::logger& logger() { return *logger_; }
 
   // In-process hosting (see the top of this file); throws on failure.
   void HostedConfigure(const config::Node& scenario, std::uint64_t seed);

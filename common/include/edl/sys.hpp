@@ -12,13 +12,16 @@ std::string HostName();
 // Folder of the running executable (/proc/self/exe), or the working directory.
 std::filesystem::path ExecutableDir();
 
-// Real-time scheduling for a paced run: SCHED_FIFO at `priority` for the
-// calling thread (threads it creates afterwards inherit it, so call it before
-// the DDS participant exists) and mlockall(MCL_CURRENT | MCL_FUTURE), each
-// where permitted. Nothing is fatal: what could not be done is said in
-// `detail` ("SCHED_FIFO 10, memory locked" / "SCHED_FIFO not permitted
-// (EPERM), ..."). Under a sanitizer the memory is not locked (its shadow
-// memory is terabytes of reserved address space).
+// Real-time scheduling for a paced run: SCHED_FIFO at `priority` for every
+// thread of the process (the DDS threads included; threads created later
+// inherit it) and mlockall(MCL_CURRENT | MCL_FUTURE), each where permitted.
+// Called when the run starts stepping, not at start-up, so the heavy work of
+// a start-up (terrain generation, parsing, discovery) does not take a CPU
+// from the host's other processes at real-time priority. Nothing is fatal:
+// what could not be done is said in `detail` ("SCHED_FIFO 20, memory locked"
+// / "SCHED_FIFO not permitted (Operation not permitted), ..."). Under a
+// sanitizer the memory is not locked (its shadow memory is terabytes of
+// reserved address space).
 struct RealtimeResult {
   bool fifo{false};
   bool locked{false};
