@@ -53,7 +53,11 @@ RealtimeResult ApplyRealtime(int priority) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   r.detail += ", memory not locked (sanitizer build)";
 #else
-  if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+  // MCL_ONFAULT: pages are locked as they are touched, not all at once. Plain
+  // MCL_CURRENT faulted in every reserved page (each thread's 8 MB stack, the
+  // DDS pools): 200-300 MB per process, seconds under load, and DDS
+  // participants of the process fell silent long enough to be declared lost.
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) == 0) {
     r.locked = true;
     r.detail += ", memory locked";
   } else {

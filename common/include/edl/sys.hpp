@@ -14,7 +14,8 @@ std::filesystem::path ExecutableDir();
 
 // Real-time scheduling for a paced run: SCHED_FIFO at `priority` for every
 // thread of the process (the DDS threads included; threads created later
-// inherit it) and mlockall(MCL_CURRENT | MCL_FUTURE), each where permitted.
+// inherit it) and mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT: every page
+// stays in memory once touched), each where permitted.
 // Called when the run starts stepping, not at start-up, so the heavy work of
 // a start-up (terrain generation, parsing, discovery) does not take a CPU
 // from the host's other processes at real-time priority. Nothing is fatal:
