@@ -3,41 +3,22 @@
 // file, naming file and line) is the only acceptable failure; a grid that
 // loads answers every query with a finite height within kMaxDemHeight and a
 // finite unit normal, or says it has no answer.
-#include <unistd.h>
-
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <stdexcept>
-#include <string>
 
 #include "edl/terrain/esri_ascii_dem.hpp"
-
-namespace fs = std::filesystem;
-
-namespace {
-fs::path g_file;
-}
+#include "fuzz_file.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  g_file = fs::temp_directory_path() / ("edl-fuzz-esri-" + std::to_string(::getpid()) + ".asc");
-  std::atexit([] {
-    std::error_code ec;
-    fs::remove(g_file, ec);
-  });
+  edl::fuzz::MakeInputFile("esri", ".asc");
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  {
-    std::ofstream out(g_file, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  }
+  const std::string file = edl::fuzz::WriteInput(data, size);
   try {
-    const edl::terrain::EsriAsciiDem dem(edl::terrain::EsriAsciiDemConfig{g_file.string(), 3389.5e3});
+    const edl::terrain::EsriAsciiDem dem(edl::terrain::EsriAsciiDemConfig{file, 3389.5e3});
     const auto& g = dem.grid();
     // Query the corners, the centre and points between the cell centres.
     const double x0 = g.xllcorner + 0.5 * g.cellsize, y0 = g.yllcorner + 0.5 * g.cellsize;
@@ -45,12 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const double fx : {0.0, 0.25, 0.5, 1.0}) {
       for (const double fy : {0.0, 0.3, 0.5, 1.0}) {
         const edl::terrain::TerrainQuery q{(y0 + fy * h) * edl::kDegToRad, (x0 + fx * w) * edl::kDegToRad};
-        const edl::terrain::TerrainAnswer a = dem.Query(q);
-        if (!a.valid) continue;
-        if (!std::isfinite(a.height) || std::abs(a.height) > edl::terrain::kMaxDemHeight ||
-            !std::isfinite(a.normal_P.norm()) || std::abs(a.normal_P.norm() - 1.0) > 1e-9) {
-          std::abort();
-        }
+        edl::fuzz::CheckAnswer(dem.Query(q));
       }
     }
     (void)dem.Describe();
