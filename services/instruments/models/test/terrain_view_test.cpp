@@ -251,6 +251,35 @@ TEST(TerrainServerAndView, PacedLatencyFollowsMeasuredGeneration) {
 }
 
 
+// latency_s is simulated time: a change of the major step (set_step) keeps it
+// in seconds, so its count of steps follows the step in force (0.1 s: 10
+// steps of 10 ms, then 20 of 5 ms). It used to stay at the 10 steps of the
+// scenario's dt, halving the latency after the Pathfinder sequence's
+// set_step 0.005.
+TEST(TerrainServerAndView, LatencyInSecondsHoldsAcrossAStepChange) {
+  terrain::TerrainServerConfig sc;
+  sc.oracle.reference_radius = kR;
+  sc.oracle.latency = 0.1;
+  sc.scheduler.latency_steps = 10;
+  auto gen = std::make_shared<terrain::SampledSourceGenerator>(
+      std::make_shared<terrain::SphereTerrain>(terrain::SphereTerrainConfig{0.0}), sc.oracle.pyramid);
+  terrain::InstrumentPointing ip;
+  ip.name = "alt";
+  ip.body_id = 1;
+  ip.max_range = 1600.0;
+  terrain::TerrainServer server(sc, gen, {ip}, "/edl-test-latency-" + std::to_string(::getpid()));
+  terrain::BodyKinematics b;
+  b.body_id = 1;
+  b.p_PB_P = FromSpherical(0.3, -0.4, kR + 1200.0);
+  double t = 0.0;
+  for (std::uint64_t k = 0; k < 40; ++k, t += 0.01) server.Step(k, t, 0.01, {b});
+  EXPECT_EQ(server.Stats().latency_steps, 10U);
+  for (std::uint64_t k = 40; k < 80; ++k, t += 0.005) server.Step(k, t, 0.005, {b});
+  EXPECT_EQ(server.Stats().latency_steps, 20U);
+  for (std::uint64_t k = 80; k < 90; ++k, t += 0.03) server.Step(k, t, 0.03, {b});
+  EXPECT_EQ(server.Stats().latency_steps, 4U);  // ceil(0.1 / 0.03)
+}
+
 // The message transport (DDS) against the shared-memory one: two servers,
 // identical but for the sink, one writing the segment, the other handing
 // every upload to a ReceivedTerrainView as a message would (a copy of the
