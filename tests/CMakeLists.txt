@@ -14,7 +14,7 @@ target_link_libraries(edl_test_visualiser_probe PRIVATE edl_common)
 # Terrain patches as large DDS samples between two hosts (terrain_patch_netns).
 add_executable(edl_test_patch_link patch_link.cpp)
 edl_target_defaults(edl_test_patch_link)
-target_link_libraries(edl_test_patch_link PRIVATE edl_common edl_terrain_synth edl_terrain_server_config)
+target_link_libraries(edl_test_patch_link PRIVATE edl_common edl_terrain_synth edl_terrain_server_config edl_terrain_patch_message)
 
 foreach(t e2e_pathfinder isolation bad_scenario visualiser checkcases statemachine_pathfinder in_process pacing)
   add_test(NAME ${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)

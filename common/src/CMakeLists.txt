@@ -1,7 +1,13 @@
-# edl_common: configuration, logging, DDS helpers, the service-node lifecycle.
-add_library(edl_common STATIC config.cpp dds.cpp log.cpp domain.cpp node.cpp scenario.cpp sys.cpp)
+# edl_config: the scenario loader and the shared scenario sections (planet,
+# time, names), without DDS: every service's config library builds on it.
+add_library(edl_config STATIC config.cpp scenario.cpp)
+edl_target_defaults(edl_config)
+target_link_libraries(edl_config PUBLIC edl_core edl_planet yaml-cpp)
+
+# edl_common: logging, DDS helpers, the service-node lifecycle (and edl_config).
+add_library(edl_common STATIC dds.cpp log.cpp domain.cpp node.cpp sys.cpp)
 edl_target_defaults(edl_common)
-target_link_libraries(edl_common PUBLIC edl_core edl_planet edl_idl yaml-cpp spdlog::spdlog CLI11::CLI11 Threads::Threads)
+target_link_libraries(edl_common PUBLIC edl_config edl_idl spdlog::spdlog CLI11::CLI11 Threads::Threads)
 
 # The QoS profile file ships beside the executables.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../qos/edl_qos.xml ${CMAKE_BINARY_DIR}/bin/edl_qos.xml COPYONLY)

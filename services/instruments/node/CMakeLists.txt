@@ -1,4 +1,10 @@
+# The configuration (parse -> InstrumentsConfig), without DDS.
+add_library(edl_instruments_config STATIC instruments_config.cpp)
+edl_target_defaults(edl_instruments_config)
+target_include_directories(edl_instruments_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(edl_instruments_config PUBLIC edl_config edl_altimeter edl_terrain_server_config)
+
 add_library(edl_instruments_node STATIC instruments_node.cpp)
 edl_target_defaults(edl_instruments_node)
 target_include_directories(edl_instruments_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(edl_instruments_node PUBLIC edl_common edl_altimeter edl_terrain_view edl_terrain_server_config nlohmann_json::nlohmann_json)
+target_link_libraries(edl_instruments_node PUBLIC edl_common edl_instruments_config edl_terrain_view edl_terrain_patch_message nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include "edl/instruments/terrain_view.hpp"
 #include "edl/terrain/server_config.hpp"
 #include "edl/node.hpp"
+#include "instruments_config.hpp"
 #include "edl/rng.hpp"
 #include "edl/scenario.hpp"
 #include "edl_idl/instruments.h"
@@ -19,21 +20,6 @@
 #include "edl_idl/terrainPubSubTypes.h"
 
 namespace edl::instruments {
-
-struct AltimeterSetup {
-  std::uint32_t id{0};
-  std::uint32_t body_id{0};
-  AltimeterConfig config;
-  bool enabled{true};
-  // Pointing (used with a terrain server; without one the beam is nadir on
-  // the terrain service's height).
-  terrain::InstrumentPointing pointing;
-  // Off-nominal: from t_s on, the boresight is tilted by tilt_deg about the
-  // local east axis (toward north), and the Oracle is not told.
-  bool has_jump{false};
-  double jump_t{0.0};     // [s]
-  double jump_tilt{0.0};  // [rad]
-};
 
 // How the terrain view served one instrument's queries.
 struct TerrainServingStats {
@@ -50,15 +36,7 @@ struct TerrainServingStats {
   void Add(double t, Served s, int level, bool hit);
 };
 
-struct InstrumentsConfig {
-  std::size_t body_count{0};
-  std::vector<AltimeterSetup> altimeters;
-  double reference_radius{3389.5e3};  // [m] planet
-  std::optional<terrain::TerrainServerConfig> server;  // terrain.server, if any
-};
 
-// Parses `instruments`. Throws config::ConfigError.
-InstrumentsConfig ParseInstrumentsConfig(const config::Node& root);
 
 class InstrumentsNode : public ServiceNode {
  public:

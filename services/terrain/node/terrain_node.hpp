@@ -9,33 +9,14 @@
 #include <vector>
 
 #include "edl/node.hpp"
-#include "edl/scenario.hpp"
-#include "edl/terrain/server_config.hpp"
 #include "edl/terrain/terrain_server.hpp"
-#include "edl/terrain/terrain_stack.hpp"
+#include "terrain_config.hpp"
 #include "edl_idl/body.h"
 #include "edl_idl/bodyPubSubTypes.h"
 #include "edl_idl/terrain.h"
 #include "edl_idl/terrainPubSubTypes.h"
 
 namespace edl::terrain {
-
-struct TerrainServiceConfig {
-  PlanetParams planet;
-  std::shared_ptr<TerrainStack> stack;
-  std::size_t body_count{0};
-  double nominal_height{0.0};  // [m] height of the surface the model describes (sphere, plane, DEM fallback, crater plains)
-  // The instrument terrain server (terrain.server), with the pointing of
-  // every instrument it serves (instruments.altimeters, in order).
-  std::optional<TerrainServerConfig> server;
-  std::vector<InstrumentPointing> pointings;
-  // terrain.model synthetic: the CompositeTerrain (null for other models).
-  std::shared_ptr<const PatchGenerator> generator;
-};
-
-// Parses `terrain`; run_seed seeds the synthetic terrain. Throws
-// config::ConfigError.
-TerrainServiceConfig ParseTerrainConfig(const config::Node& root, std::uint64_t run_seed = 0);
 
 // The DDS transport of the terrain server's patches (terrain.server.transport:
 // dds), the one that crosses hosts: each upload is published at once as one

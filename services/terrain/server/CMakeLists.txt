@@ -19,6 +19,11 @@ edl_add_test(edl_terrain_server_test
 
 # The scenario keys of the server and the messages of its DDS transport
 # (shared by the terrain and instruments nodes).
-add_library(edl_terrain_server_config STATIC src/server_config.cpp src/patch_message.cpp)
-target_link_libraries(edl_terrain_server_config PUBLIC edl_terrain_server edl_common)
+# terrain.server parsed (no DDS), and the TerrainPatch message conversions
+# (the IDL types of the DDS transport).
+add_library(edl_terrain_server_config STATIC src/server_config.cpp)
+target_link_libraries(edl_terrain_server_config PUBLIC edl_terrain_server edl_config)
 edl_target_defaults(edl_terrain_server_config)
+add_library(edl_terrain_patch_message STATIC src/patch_message.cpp)
+target_link_libraries(edl_terrain_patch_message PUBLIC edl_terrain_server edl_idl)
+edl_target_defaults(edl_terrain_patch_message)
