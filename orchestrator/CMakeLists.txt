@@ -1,10 +1,18 @@
 # The orchestrator library (validation, lockstep, recorder, summary), the
 # orchestrator process and the `edl` command-line front end.
-add_library(edl_orchestrator STATIC lib/scenario_check.cpp lib/orchestrator.cpp lib/in_process.cpp)
+# The scenario check (every service's parser, run parameters), without DDS:
+# for the orchestrator, `edl validate` and the batch launcher.
+add_library(edl_scenario_check STATIC lib/scenario_check.cpp)
+edl_target_defaults(edl_scenario_check)
+target_include_directories(edl_scenario_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(edl_scenario_check PUBLIC edl_config edl_dynamics_config edl_environment_config
+  edl_terrain_config edl_instruments_config edl_statemachine_config)
+# The orchestrator links the nodes: it hosts them in process (in_process.hpp).
+add_library(edl_orchestrator STATIC lib/orchestrator.cpp lib/in_process.cpp)
 edl_target_defaults(edl_orchestrator)
 target_include_directories(edl_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(edl_orchestrator PUBLIC edl_common edl_dynamics_node edl_environment_node edl_terrain_node
-  edl_instruments_node edl_statemachine_node nlohmann_json::nlohmann_json)
+target_link_libraries(edl_orchestrator PUBLIC edl_scenario_check edl_common edl_dynamics_node edl_environment_node
+  edl_terrain_node edl_instruments_node edl_statemachine_node nlohmann_json::nlohmann_json)
 
 add_executable(edl-orchestrator orchestrator_main.cpp)
 edl_target_defaults(edl-orchestrator)
@@ -13,3 +21,11 @@ target_link_libraries(edl-orchestrator PRIVATE edl_orchestrator)
 add_executable(edl edl_main.cpp)
 edl_target_defaults(edl)
 target_link_libraries(edl PRIVATE edl_orchestrator)
+
+# The scenario check links no DDS: its test validates the shipped scenarios,
+# and scenario_check_no_dds fails if the executable needs libfastrtps.
+edl_add_test(edl_scenario_check_test SOURCES test/scenario_check_test.cpp LIBS edl_scenario_check)
+target_compile_definitions(edl_scenario_check_test PRIVATE EDL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME scenario_check_no_dds
+  COMMAND sh -c "! ldd \"$<TARGET_FILE:edl_scenario_check_test>\" | grep -q libfastrtps")
+set_tests_properties(scenario_check_no_dds PROPERTIES LABELS unit)

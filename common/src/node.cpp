@@ -18,13 +18,6 @@ constexpr auto kInputTimeout = std::chrono::seconds(30);
 
 }  // namespace
 
-Publish ParsePublish(const config::Node& scenario) {
-  const auto run = scenario.OptionalChild("run");
-  if (!run) return Publish::kAll;
-  const std::string p = run->OneOf("publish", {"all", "states", "none"}, "all");
-  return p == "none" ? Publish::kNone : p == "states" ? Publish::kStates : Publish::kAll;
-}
-
 ServiceNode::ServiceNode(Service service, NodeOptions options)
     : service_(service), options_(std::move(options)), clock_(std::make_shared<SimClock>()) {
   logger_ = MakeServiceLogger(std::string(ServiceName(service_)), options_.run_id, options_.log_file, clock_);

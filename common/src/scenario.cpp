@@ -122,4 +122,11 @@ Kinematics ComputeKinematics(const Vec3& p_N, const Vec3& v_N, double t, const P
   return k;
 }
 
+Publish ParsePublish(const config::Node& scenario) {
+  const auto run = scenario.OptionalChild("run");
+  if (!run) return Publish::kAll;
+  const std::string p = run->OneOf("publish", {"all", "states", "none"}, "all");
+  return p == "none" ? Publish::kNone : p == "states" ? Publish::kStates : Publish::kAll;
+}
+
 }  // namespace edl

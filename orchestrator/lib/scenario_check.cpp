@@ -1,14 +1,12 @@
 #include "scenario_check.hpp"
 
-#include "edl/node.hpp"
-
 #include <algorithm>
 
-#include "dynamics_node.hpp"
-#include "environment_node.hpp"
-#include "instruments_node.hpp"
-#include "statemachine_node.hpp"
-#include "terrain_node.hpp"
+#include "environment_config.hpp"
+#include "flight_dynamics.hpp"
+#include "instruments_config.hpp"
+#include "statemachine_config.hpp"
+#include "terrain_config.hpp"
 
 namespace edl::orch {
 

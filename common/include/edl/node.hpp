@@ -27,6 +27,7 @@
 #include "edl/config.hpp"
 #include "edl/dds.hpp"
 #include "edl/log.hpp"
+#include "edl/scenario.hpp"
 #include "edl/time.hpp"
 #include "edl/topics.hpp"
 #include "edl_idl/run.h"
@@ -50,8 +51,6 @@ struct NodeOptions {
   dds::LocalBus* bus{nullptr};
 };
 
-// The scenario's `run.publish` (all | states | none; default all).
-Publish ParsePublish(const config::Node& scenario);
 
 // Thrown inside Step() when the run is aborted while a node waits.
 class RunAborted : public std::runtime_error {

@@ -12,6 +12,7 @@
 #include "edl/math.hpp"
 #include "edl/planet.hpp"
 #include "edl/time.hpp"
+#include "edl/topics.hpp"
 
 namespace edl {
 
@@ -74,5 +75,9 @@ PlanetShape ShapeOf(const PlanetParams& planet);
 GravityConfig GravityOf(const PlanetParams& planet);
 
 Kinematics ComputeKinematics(const Vec3& p_N, const Vec3& v_N, double t, const PlanetParams& planet);
+
+// The scenario's `run.publish` (all | states | none; default all): which
+// public topics go out for outside subscribers (topics.hpp).
+Publish ParsePublish(const config::Node& scenario);
 
 }  // namespace edl

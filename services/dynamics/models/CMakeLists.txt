@@ -1,16 +1,13 @@
-# edl_pointmass: 3-DOF point-mass translational dynamics over a rotating
-# spherical planet (pure C++, no DDS, no logging).
-add_library(edl_pointmass STATIC
-  src/mach_table.cpp
-  src/local_atmosphere.cpp
-  src/pointmass.cpp)
-target_include_directories(edl_pointmass PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(edl_pointmass PUBLIC edl_core)
-edl_target_defaults(edl_pointmass)
-
-edl_add_test(edl_pointmass_test SOURCES test/pointmass_test.cpp LIBS edl_pointmass)
-target_compile_definitions(edl_pointmass_test PRIVATE
-  EDL_SCENARIO_DATA_DIR="${PROJECT_SOURCE_DIR}/scenarios/data")
+# edl_local_atmosphere: the density and speed of sound the dynamics
+# extrapolates from the environment's sample across its sub-steps (pure C++).
+# (The first 3-DOF point-mass model, PointMassDynamics, and its MachTable CSV
+# reader were retired: nothing ran them since the vehicle model replaced
+# them, and aero/tables reads the drag tables.)
+add_library(edl_local_atmosphere STATIC src/local_atmosphere.cpp)
+target_include_directories(edl_local_atmosphere PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(edl_local_atmosphere PUBLIC edl_core)
+edl_target_defaults(edl_local_atmosphere)
+edl_add_test(edl_local_atmosphere_test SOURCES test/local_atmosphere_test.cpp LIBS edl_local_atmosphere)
 
 # edl_rigidbody: 6-DOF rigid bodies, mass properties, composite vehicles and
 # separation, thrusters, fixed-step and SUNDIALS integrators (pure C++, no DDS).

@@ -6,13 +6,10 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 namespace edl::sm {
 namespace {
-
-const char* const kBodyVars[] = {"alt_m", "agl_m", "v_rel_mps", "fpa_deg", "lat_deg", "lon_deg",
-                                 "mach",  "qbar_pa", "density_kgpm3", "accel_g"};
-constexpr std::size_t kBodyVarCount = sizeof(kBodyVars) / sizeof(kBodyVars[0]);
 
 // Commands a state machine may send, and who executes them.
 struct CommandSpec {
@@ -20,7 +17,7 @@ struct CommandSpec {
   msg::CommandKind kind;
   Service service;
 };
-const CommandSpec kCommands[] = {
+constexpr CommandSpec kCommands[] = {
     {"deploy", msg::CMD_DEPLOY, Service::kDynamics},
     {"separate", msg::CMD_SEPARATE, Service::kDynamics},
     {"throttle", msg::CMD_THROTTLE, Service::kDynamics},
@@ -29,87 +26,15 @@ const CommandSpec kCommands[] = {
     {"enable", msg::CMD_ENABLE, Service::kInstruments},
     {"disable", msg::CMD_DISABLE, Service::kInstruments},
 };
-constexpr char kCommandList[] = "deploy, separate, throttle, set_step, switch_model, enable, disable";
-// switch_model slots: the atmosphere is the environment's, the rest the dynamics'.
-// Model slots: the environment's atmosphere, the dynamics' integrator, and
-// per body "<body>.aero" (its aerodynamics model) and "<body>.dof" (3 or 6).
-const char* const kModelSlots[] = {"atmosphere", "integrator"};
-const char* const kAtmosphereModels[] = {"exponential", "glenn", "glenn+exponential", "us1976", "table"};
-bool IsBodySlot(const std::string& target) {
-  for (const std::string suffix : {".aero", ".dof"}) {
-    if (target.size() > suffix.size() && target.compare(target.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      return true;
-    }
+// The same commands, in the same order, as the configuration's names.
+constexpr bool SameNamesAsTheConfig() {
+  if (std::size(kCommands) != std::size(kCommandNames)) return false;
+  for (std::size_t i = 0; i < std::size(kCommands); ++i) {
+    if (std::string_view(kCommands[i].name) != kCommandNames[i]) return false;
   }
-  return false;
+  return true;
 }
-
-bool KnownCommand(const std::string& name) {
-  for (const auto& c : kCommands) {
-    if (name == c.name) return true;
-  }
-  return false;
-}
-
-template <std::size_t N>
-bool OneOf(const std::string& v, const char* const (&list)[N]) {
-  for (const char* x : list) {
-    if (v == x) return true;
-  }
-  return false;
-}
-
-std::vector<Action> ParseActions(const config::Node& parent, const std::string& key,
-                                 const std::vector<std::string>& altimeters) {
-  std::vector<Action> out;
-  for (const config::Node& a : parent.OptionalSequence(key)) {
-    Action act;
-    int kinds = 0;
-    if (a.Has("command")) {
-      ++kinds;
-      act.kind = Action::kCommand;
-      act.command = a.String("command");
-      if (!KnownCommand(act.command)) {
-        a.FailKey("command", "'" + act.command + "' is not a command (one of: " + kCommandList + ")");
-      }
-      if (act.command == "set_step") {
-        // [s] the new major step, from the step after the one issuing it.
-        act.target = a.String("target", "");
-        act.value = a.Number("value", {kMinStepS, kMaxStepS, false, false});
-      } else if (act.command == "throttle") {
-        act.target = a.String("target");
-        act.value = a.Number("value", {0.0, 1.0, false, false});
-      } else if (act.command == "switch_model") {
-        act.target = a.String("target");
-        if (!OneOf(act.target, kModelSlots) && !IsBodySlot(act.target)) {
-          a.FailKey("target", "'" + act.target + "' is not a model slot (atmosphere, integrator, <body>.aero, <body>.dof)");
-        }
-        act.text = a.String("model");
-        if (act.text.empty()) a.FailKey("model", "empty model name");
-        if (act.target == "atmosphere" && !OneOf(act.text, kAtmosphereModels)) {
-          a.FailKey("model", "'" + act.text + "' is not an atmosphere model (exponential, glenn, glenn+exponential, us1976, table)");
-        }
-      } else {
-        act.target = a.String("target");
-        if (act.target.empty()) a.FailKey("target", "empty target");
-        act.value = a.Number("value", 0.0);
-        if ((act.command == "enable" || act.command == "disable") &&
-            std::find(altimeters.begin(), altimeters.end(), act.target) == altimeters.end()) {
-          a.FailKey("target", "'" + act.target + "' is not an instrument of this scenario");
-        }
-      }
-    }
-    if (a.Has("set_flag")) { ++kinds; act.kind = Action::kSetFlag; act.target = a.String("set_flag"); }
-    if (a.Has("clear_flag")) { ++kinds; act.kind = Action::kClearFlag; act.target = a.String("clear_flag"); }
-    if (a.Has("start_timer")) { ++kinds; act.kind = Action::kStartTimer; act.target = a.String("start_timer"); }
-    if (a.Has("log")) { ++kinds; act.kind = Action::kLogEvent; act.text = a.String("log"); }
-    if (a.Has("end_run")) { ++kinds; act.kind = Action::kEndRun; act.text = a.String("end_run"); }
-    if (kinds != 1) a.Fail("an action has exactly one of: command, set_flag, clear_flag, start_timer, log, end_run");
-    a.Finish();
-    out.push_back(act);
-  }
-  return out;
-}
+static_assert(SameNamesAsTheConfig(), "kCommands and kCommandNames (statemachine_config.hpp) differ");
 
 // A CSV field: quoted, inner quotes doubled.
 std::string Csv(const std::string& s) {
@@ -147,13 +72,6 @@ CommandRoute RouteCommand(const std::string& name, const std::string& target) {
   throw std::invalid_argument("RouteCommand: '" + name + "' is not a command (one of: " + kCommandList + ")");
 }
 
-bool IsLogOnly(const StatemachineConfig& config, const std::string& command, const std::string& target) {
-  for (const std::string& l : config.log_only_commands) {
-    if (l == command || l == command + ":" + target) return true;
-  }
-  return false;
-}
-
 std::string DescribeActive(const std::vector<MachineStatus>& machines) {
   std::string out;
   for (const auto& m : machines) {
@@ -163,71 +81,6 @@ std::string DescribeActive(const std::vector<MachineStatus>& machines) {
   return out;
 }
 
-StatemachineConfig ParseStatemachineConfig(const config::Node& root) {
-  StatemachineConfig cfg;
-  cfg.bodies = ListBodies(root);
-  if (auto inst = root.OptionalChild("instruments")) {
-    for (const config::Node& a : inst->OptionalSequence("altimeters")) cfg.altimeters.push_back(a.String("name"));
-  }
-  for (const char* v : kBodyVars) cfg.telemetry_names.emplace_back(v);
-  for (const auto& b : cfg.bodies) {
-    for (const char* v : kBodyVars) cfg.telemetry_names.push_back(b.name + "." + v);
-  }
-  for (const auto& a : cfg.altimeters) {
-    cfg.telemetry_names.push_back(a + ".range_m");
-    cfg.telemetry_names.push_back(a + ".valid");
-  }
-  const config::Node sm = root.Child("statemachine");
-  cfg.picture = sm.Bool("picture", true);
-  for (const config::Node& l : sm.OptionalSequence("log_only_commands")) {
-    const std::string v = l.AsString();
-    const std::string kind = v.substr(0, v.find(':'));
-    if (!KnownCommand(kind)) l.Fail("'" + kind + "' is not a command (one of: " + std::string(kCommandList) + ")");
-    if (v.find(':') != std::string::npos && v.find(':') + 1 == v.size()) l.Fail("empty target after ':'");
-    cfg.log_only_commands.push_back(v);
-  }
-  for (const config::Node& m : sm.Sequence("machines")) {
-    MachineConfig mc;
-    mc.name = m.String("name");
-    mc.initial = m.String("initial");
-    // States, depth first; a state with `states` is composite (its
-    // substates get it as parent) and names its `initial` substate.
-    std::function<void(const config::Node&, const std::string&)> parse_state = [&](const config::Node& s,
-                                                                                  const std::string& parent) {
-      State st;
-      st.name = s.String("name");
-      st.parent = parent;
-      st.terminal = s.Bool("terminal", false);
-      st.on_entry = ParseActions(s, "on_entry", cfg.altimeters);
-      st.during = ParseActions(s, "during", cfg.altimeters);
-      st.on_exit = ParseActions(s, "on_exit", cfg.altimeters);
-      for (const config::Node& tr : s.OptionalSequence("transitions")) {
-        Transition t;
-        t.to = tr.String("to");
-        t.guard = tr.String("guard", "");
-        t.actions = ParseActions(tr, "actions", cfg.altimeters);
-        tr.Finish();
-        st.transitions.push_back(t);
-      }
-      const std::vector<config::Node> subs = s.OptionalSequence("states");
-      if (!subs.empty()) st.initial = s.String("initial");
-      const std::string name = st.name;
-      mc.states.push_back(std::move(st));
-      for (const config::Node& sub : subs) parse_state(sub, name);
-      s.Finish();
-    };
-    for (const config::Node& s : m.Sequence("states")) parse_state(s, "");
-    m.Finish();
-    cfg.machines.push_back(std::move(mc));
-  }
-  try {
-    Engine trial(cfg.machines, cfg.telemetry_names);
-  } catch (const EngineError& e) {
-    sm.Fail(e.what());
-  }
-  sm.Finish();
-  return cfg;
-}
 
 void StatemachineNode::Configure(const config::Node& scenario, std::uint64_t /*seed*/) {
   config_ = ParseStatemachineConfig(scenario);

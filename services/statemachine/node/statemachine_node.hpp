@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "edl/node.hpp"
+#include "statemachine_config.hpp"
 #include "edl/scenario.hpp"
 #include "edl/sm/engine.hpp"
 #include "edl_idl/body.h"
@@ -46,23 +47,7 @@ struct CommandRoute {
 // Throws std::invalid_argument for an unknown command name.
 CommandRoute RouteCommand(const std::string& name, const std::string& target);
 
-struct StatemachineConfig {
-  std::vector<BodyInfo> bodies;
-  std::vector<std::string> altimeters;
-  std::vector<MachineConfig> machines;
-  std::vector<std::string> telemetry_names;
-  // Commands recorded on the timeline but not sent: "kind" or "kind:target"
-  // (steps whose physics a later issue adds; see README).
-  std::vector<std::string> log_only_commands;
-  bool picture = true;  // render statemachine.svg live into the output folder
-};
 
-// Parses `statemachine` and builds a trial engine, so a bad guard is a load
-// error naming the machine, state, transition and column.
-StatemachineConfig ParseStatemachineConfig(const config::Node& root);
-
-// Whether a command of this name and target is log-only under the config.
-bool IsLogOnly(const StatemachineConfig& config, const std::string& command, const std::string& target);
 
 // "machine=state;machine=state" in configuration order.
 std::string DescribeActive(const std::vector<MachineStatus>& machines);

@@ -1,0 +1,347 @@
+// ParseDynamicsConfig, MethodByName and BuildVehicle (declared in
+// flight_dynamics.hpp): the dynamics configuration, without DDS.
+#include "flight_dynamics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "edl/aero/aero_config.hpp"
+
+namespace edl::dyn {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Vec3 Vec3Of(const config::Node& n, const std::string& key, const Vec3& fallback) {
+  if (!n.Has(key)) return fallback;
+  const std::vector<double> v = n.Numbers(key);
+  if (v.size() != 3) n.FailKey(key, "expected 3 numbers [x, y, z], got " + std::to_string(v.size()));
+  return Vec3(v[0], v[1], v[2]);
+}
+
+// Rotation from B to local NED for 3-2-1 Euler angles (yaw psi, pitch theta,
+// roll phi): R_LB = Rz(psi) Ry(theta) Rx(phi).
+Mat3 RotationFromEuler(const Vec3& ypr) {
+  return (Eigen::AngleAxisd(ypr[0], Vec3::UnitZ()) * Eigen::AngleAxisd(ypr[1], Vec3::UnitY()) *
+          Eigen::AngleAxisd(ypr[2], Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+Mat3 InertiaOf(const config::Node& b) {
+  const config::Node n = b.Child("inertia_kgm2");
+  Mat3 I;
+  const double xx = n.Number("xx", config::kPositive), yy = n.Number("yy", config::kPositive),
+               zz = n.Number("zz", config::kPositive);
+  const double xy = n.Number("xy", 0.0), xz = n.Number("xz", 0.0), yz = n.Number("yz", 0.0);
+  n.Finish();
+  // Products of inertia with the sign convention I_xy = -sum m x y.
+  I << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return I;
+}
+
+InitialState ParseInitialState(const config::Node& s, const PlanetParams& planet) {
+  InitialState in;
+  if (s.Has("radius_km")) {
+    in.form = InitialState::Form::kEntry;
+    in.radius = s.Number("radius_km", config::kPositive) * 1e3;
+    in.lat = s.Number("lat_deg", {-90.0, 90.0}) * kDegToRad;
+    // The reference surface (sphere, or ellipsoid at this planet-centred
+    // latitude): an entry state at or below it starts underground, where the
+    // models have no answer (it used to fail at step 0, "v_air_B is not finite").
+    const double a = planet.SurfaceRadius(), b = a * (1.0 - planet.Flattening());
+    const double surface = a * b / std::hypot(b * std::cos(in.lat), a * std::sin(in.lat));
+    if (!(in.radius > surface)) {
+      std::ostringstream os;
+      os.precision(10);
+      os << "is inside the planet: " << in.radius * 1e-3 << " km, the reference surface at latitude "
+         << in.lat * kRadToDeg << " deg is at " << surface * 1e-3 << " km (an entry state must be above it)";
+      s.FailKey("radius_km", os.str());
+    }
+    in.lon = s.Number("lon_deg", {-360.0, 360.0}) * kDegToRad;
+    in.speed = s.Number("speed_mps", config::kNonNegative);
+    in.fpa = s.Number("fpa_deg", {-90.0, 90.0}) * kDegToRad;
+    in.azimuth = s.Number("azimuth_deg", {-360.0, 360.0}) * kDegToRad;
+  } else {
+    in.form = InitialState::Form::kGeodetic;
+    in.lat = s.Number("lat_deg", {-90.0, 90.0}) * kDegToRad;
+    in.lon = s.Number("lon_deg", {-360.0, 360.0}) * kDegToRad;
+    in.alt = s.Number("alt_m", {-planet.SurfaceRadius() * 0.5, 1e9});
+    in.v_ned = Vec3Of(s, "v_ned_mps", Vec3::Zero());
+  }
+  const std::string att = s.OneOf("attitude", {"euler", "wind"}, "euler");
+  in.attitude = att == "wind" ? InitialState::Attitude::kWind : InitialState::Attitude::kEuler;
+  if (in.attitude == InitialState::Attitude::kEuler) {
+    in.euler = Vec3Of(s, "euler_deg", Vec3::Zero()) * kDegToRad;
+  }
+  in.w_B = Vec3Of(s, "w_body_degps", Vec3::Zero()) * kDegToRad;
+  if (s.Has("spin_rpm")) in.w_B.x() += s.Number("spin_rpm") * 2.0 * kPi / 60.0;
+  s.Finish();
+  return in;
+}
+
+aero::ParachuteConfig ParseParachute(const config::Node& p) {
+  aero::ParachuteConfig c;
+  const bool has_d = p.Has("diameter_m"), has_a = p.Has("area_m2");
+  if (has_d == has_a) p.Fail("give exactly one of diameter_m or area_m2");
+  if (has_d) {
+    const double d = p.Number("diameter_m", config::kPositive);
+    c.ref.ref_area = kPi * d * d / 4.0;
+    c.ref.ref_length = d;
+  } else {
+    c.ref.ref_area = p.Number("area_m2", config::kPositive);
+    c.ref.ref_length = std::sqrt(4.0 * c.ref.ref_area / kPi);
+  }
+  if (p.Has("cd_table")) {
+    const std::string path = p.File("cd_table");
+    try {
+      c.cd = aero::ReadMachCdCsv(path);
+    } catch (const std::exception& e) {
+      p.FailKey("cd_table", e.what());
+    }
+  } else {
+    c.cd = aero::Table1D({0.0}, {p.Number("cd", config::kPositive)});
+  }
+  const double tinf = p.Number("inflation_time_s", 1.0, config::kNonNegative);
+  c.inflation_time = std::max(tinf, 1e-6);  // 0 = open at once
+  c.inflation_exponent = p.Number("inflation_exponent", 2.0, config::kPositive);
+  c.ref.mrp_B = Vec3Of(p, "attach_m", Vec3::Zero());
+  c.deploy_time = 0.0;
+  return c;
+}
+
+}  // namespace
+
+std::optional<IntegratorConfig::Method> MethodByName(const std::string& name) {
+  using M = IntegratorConfig::Method;
+  static const std::map<std::string, M> kMethods = {{"rk4", M::kRk4},
+                                                    {"rk8", M::kRk8},
+                                                    {"cvode_adams", M::kCvodeAdams},
+                                                    {"cvode_bdf", M::kCvodeBdf},
+                                                    {"arkode_erk", M::kArkodeErk}};
+  const auto it = kMethods.find(name);
+  if (it == kMethods.end()) return std::nullopt;
+  return it->second;
+}
+
+DynamicsConfig ParseDynamicsConfig(const config::Node& root) {
+  DynamicsConfig cfg;
+  cfg.planet = ParsePlanet(root);
+  bool have_atmosphere = false;
+  if (auto atm = root.OptionalChild("atmosphere")) {
+    have_atmosphere = !atm->Has("model") || atm->String("model") != "none";
+  }
+  const config::Node vehicle = root.Child("vehicle");
+  if (auto integ = vehicle.OptionalChild("integrator")) {
+    const std::string m = integ->OneOf("method", {"rk4", "rk8", "cvode_adams", "cvode_bdf", "arkode_erk"}, "rk4");
+    cfg.integrator.method = *MethodByName(m);
+    cfg.integrator.substeps = static_cast<int>(integ->Integer("substeps", 10, 1, 100000));
+    cfg.integrator.rtol = integ->Number("rtol", cfg.integrator.rtol, {1e-15, 1.0});
+    cfg.integrator.atol = integ->Number("atol", cfg.integrator.atol, {1e-15, 1e6});
+    cfg.integrator.max_internal_step = integ->Number("max_step_s", 0.0, config::kNonNegative);
+    cfg.integrator.arkode_order = static_cast<int>(integ->Integer("arkode_order", 5, 5, 8));
+    try {
+      Validate(cfg.integrator, "vehicle.integrator");
+    } catch (const std::exception& e) {
+      integ->Fail(e.what());
+    }
+    integ->Finish();
+  }
+  const auto infos = ListBodies(root);
+  const auto nodes = vehicle.Sequence("bodies");
+  std::map<std::string, std::uint32_t> id_of;
+  for (const auto& i : infos) id_of[i.name] = i.id;
+  std::map<std::string, std::string> owner_of_thruster, owner_of_chute;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const config::Node& b = nodes[i];
+    BodyConfig bc;
+    bc.id = infos[i].id;
+    bc.name = infos[i].name;
+    BodyDefinition& d = bc.definition;
+    d.id = bc.id;
+    d.name = bc.name;
+    const std::string dof = b.OneOf("dof", {"3", "6"}, "6");
+    d.dof = dof == "3" ? Dof::k3 : Dof::k6;
+    d.dry.mass = b.Number("mass_kg", config::kPositive);
+    d.dry.com_B = Vec3Of(b, "com_m", Vec3::Zero());
+    if (b.Has("inertia_kgm2")) {
+      d.dry.inertia_B = InertiaOf(b);
+    } else if (d.dof == Dof::k6) {
+      b.FailKey("inertia_kgm2", "a 6-DOF body needs its inertia tensor {xx, yy, zz, xy, xz, yz}");
+    } else {
+      d.dry.inertia_B = Mat3::Identity() * d.dry.mass;  // unused in 3-DOF
+    }
+    // Physical mass properties (positive definite, triangle inequality),
+    // reported at the body's key rather than by the trial build below.
+    try {
+      Validate(d.dry, bc.name);
+    } catch (const std::exception& e) {
+      b.FailKey(b.Has("inertia_kgm2") ? "inertia_kgm2" : "mass_kg", e.what());
+    }
+    d.propellant_mass = b.Number("propellant_kg", 0.0, config::kNonNegative);
+    d.propellant_com_B = Vec3Of(b, "propellant_com_m", d.dry.com_B);
+    for (const config::Node& t : b.OptionalSequence("thrusters")) {
+      ThrusterConfig tc;
+      tc.name = t.String("name");
+      if (!owner_of_thruster.emplace(tc.name, bc.name).second) t.FailKey("name", "duplicate thruster name '" + tc.name + "'");
+      if (cfg.thruster_groups.count(tc.name) != 0) t.FailKey("name", "'" + tc.name + "' is already a thruster group");
+      tc.position_B = Vec3Of(t, "position_m", Vec3::Zero());
+      Vec3 dir = Vec3Of(t, "direction", Vec3::UnitX());
+      if (dir.norm() < 1e-12) t.FailKey("direction", "must not be the zero vector");
+      tc.direction_B = dir.normalized();
+      tc.max_thrust = t.Number("max_thrust_n", config::kNonNegative);
+      tc.isp = t.Number("isp_s", config::kPositive);
+      if (t.Has("group")) {
+        const std::string g = t.String("group");
+        if (id_of.count(g) || owner_of_thruster.count(g)) t.FailKey("group", "'" + g + "' is already a body or thruster name");
+        cfg.thruster_groups[g].push_back(tc.name);
+      }
+      t.Finish();
+      d.thrusters.push_back(tc);
+    }
+    if (b.Has("parent")) {
+      const std::string parent = b.String("parent");
+      const auto it = id_of.find(parent);
+      if (it == id_of.end()) b.FailKey("parent", "no body named '" + parent + "'");
+      if (it->second >= bc.id) b.FailKey("parent", "must be listed before its child '" + bc.name + "'");
+      d.parent = it->second;
+      const config::Node pose = b.Child("pose");
+      d.pose_in_parent.p_PC_P = Vec3Of(pose, "position_m", Vec3::Zero());
+      d.pose_in_parent.q_PC = Quat(RotationFromEuler(Vec3Of(pose, "euler_deg", Vec3::Zero()) * kDegToRad));
+      pose.Finish();
+      if (b.Has("initial_state")) b.FailKey("initial_state", "an attached body takes its state from its parent");
+    } else {
+      bc.initial = ParseInitialState(b.Child("initial_state"), cfg.planet);
+    }
+    if (auto sep = b.OptionalChild("separation")) {
+      if (!d.parent) b.FailKey("separation", "only an attached body can separate");
+      bc.separation.impulse_B = Vec3Of(*sep, "impulse_ns", Vec3::Zero());
+      bc.separation.point_B = Vec3Of(*sep, "point_m", Vec3::Zero());
+      sep->Finish();
+    }
+    if (auto a = b.OptionalChild("aero")) {
+      auto model = aero::ParseAeroModel(*a);
+      aero::RequireAtmosphere(*model, have_atmosphere, *a);
+      bc.aero.push_back({"default", std::shared_ptr<const aero::AeroModel>(std::move(model))});
+    }
+    for (const config::Node& alt : b.OptionalSequence("aero_alternatives")) {
+      NamedAero na;
+      na.name = alt.String("name");
+      if (na.name == "default" || na.name == "none") alt.FailKey("name", "'" + na.name + "' is reserved");
+      for (const auto& other : bc.aero) {
+        if (other.name == na.name) alt.FailKey("name", "duplicate aerodynamics model name '" + na.name + "'");
+      }
+      const config::Node an = alt.Child("aero");
+      auto model = aero::ParseAeroModel(an);
+      aero::RequireAtmosphere(*model, have_atmosphere, an);
+      na.model = std::shared_ptr<const aero::AeroModel>(std::move(model));
+      alt.Finish();
+      if (bc.aero.empty()) bc.aero.push_back({"default", nullptr});
+      bc.aero.push_back(na);
+    }
+    for (const config::Node& p : b.OptionalSequence("parachutes")) {
+      ParachuteSpec ps;
+      ps.name = p.String("name");
+      if (!owner_of_chute.emplace(ps.name, bc.name).second) p.FailKey("name", "duplicate parachute name '" + ps.name + "'");
+      ps.config = ParseParachute(p);
+      if (!have_atmosphere) p.Fail("a parachute needs an atmosphere, and the scenario has none");
+      try {
+        aero::Parachute check(ps.config);
+      } catch (const std::exception& e) {
+        p.Fail(e.what());
+      }
+      p.Finish();
+      bc.parachutes.push_back(std::move(ps));
+    }
+    b.Finish();
+    cfg.bodies.push_back(std::move(bc));
+  }
+  vehicle.Finish();
+  // A trial build catches what only the whole vehicle can check (mass
+  // properties, thrusters, the attachment tree).
+  std::optional<Vehicle> trial;
+  try {
+    trial.emplace(BuildVehicle(cfg));
+  } catch (const std::exception& e) {
+    vehicle.Fail(e.what());
+  }
+  // Finite inputs can still give a non-finite start (a speed of 1e308 m/s
+  // squared, a CoM 1e200 m away): rejected here, not at step 0.
+  for (std::size_t i = 0; i < cfg.bodies.size(); ++i) {
+    const BodyConfig& bc = cfg.bodies[i];
+    if (!bc.initial) continue;
+    const RigidState st = trial->State(bc.id);
+    if (!std::isfinite(st.p_NB_N.squaredNorm()) || !std::isfinite(st.v_NB_N.squaredNorm()) ||
+        !std::isfinite(st.w_NB_B.squaredNorm())) {
+      nodes[i].FailKey("initial_state", "gives a position, velocity or rate whose square overflows");
+    }
+    try {
+      Validate(trial->CompositeMassProperties(bc.id), "composite of '" + bc.name + "'");
+    } catch (const std::exception& e) {
+      nodes[i].Fail(e.what());
+    }
+  }
+  return cfg;
+}
+
+namespace {
+
+RigidState InitialRigidState(const InitialState& s, const PlanetParams& planet) {
+  RigidState st;
+  Vec3 p_P;
+  Vec3 v_P_rel;  // velocity relative to the planet, P (= N at t = 0)
+  Mat3 R_PL;
+  const Vec3 w_N(0.0, 0.0, planet.rotation_rate);
+  if (s.form == InitialState::Form::kEntry) {
+    p_P = FromSpherical(s.lat, s.lon, s.radius);
+    R_PL = RotationPL(s.lat, s.lon);
+    const Vec3 v_L(s.speed * std::cos(s.fpa) * std::cos(s.azimuth), s.speed * std::cos(s.fpa) * std::sin(s.azimuth),
+                   -s.speed * std::sin(s.fpa));
+    st.v_NB_N = R_PL * v_L;
+    v_P_rel = st.v_NB_N - w_N.cross(p_P);
+  } else {
+    if (planet.shape == PlanetParams::Shape::kSphere) {
+      p_P = FromSpherical(s.lat, s.lon, planet.reference_radius + s.alt);
+    } else {
+      p_P = FromGeodetic(ShapeOf(planet), s.lat, s.lon, s.alt);
+    }
+    R_PL = RotationPL(s.lat, s.lon);
+    v_P_rel = R_PL * s.v_ned;
+    st.v_NB_N = v_P_rel + w_N.cross(p_P);
+  }
+  st.p_NB_N = p_P;  // N and P coincide at t = 0
+  Mat3 R_NB;
+  if (s.attitude == InitialState::Attitude::kEuler) {
+    R_NB = R_PL * RotationFromEuler(s.euler);
+  } else {
+    // x along the air-relative velocity (the co-rotating air), z toward the
+    // local down as far as it is normal to x (zero bank).
+    const Vec3 x = v_P_rel.norm() > 0 ? Vec3(v_P_rel.normalized()) : Vec3(R_PL.col(0));
+    Vec3 z = R_PL.col(2) - R_PL.col(2).dot(x) * x;
+    if (z.norm() < 1e-9) z = R_PL.col(0) - R_PL.col(0).dot(x) * x;
+    z.normalize();
+    R_NB.col(0) = x;
+    R_NB.col(1) = z.cross(x);
+    R_NB.col(2) = z;
+  }
+  st.q_NB = Quat(R_NB).normalized();
+  st.w_NB_B = s.w_B;
+  return st;
+}
+
+}  // namespace
+
+Vehicle BuildVehicle(const DynamicsConfig& config) {
+  VehicleConfig vc;
+  vc.gravity = GravityOf(config.planet);
+  vc.integrator = config.integrator;
+  Vehicle v(vc);
+  for (const auto& b : config.bodies) v.AddBody(b.definition);
+  for (const auto& b : config.bodies) {
+    if (b.initial) v.SetInitialState(b.id, InitialRigidState(*b.initial, config.planet));
+  }
+  return v;
+}
+
+}  // namespace edl::dyn
