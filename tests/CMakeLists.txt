@@ -47,14 +47,13 @@ add_test(NAME terrain_patch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/terra
 set_tests_properties(terrain_patch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T600})
 # Runs that nothing on the host can break (issue 19): each case reproduces one
 # defect of the adversarial pass (tests/faults.sh says which).
-# `faults.sh neighbour` (a run beside eight broken ones) is run by hand for now
-# (docs/robustness.md): it failed once in a clean-clone CI run before the idle
-# spinners were made opt-in, and has passed since, but not yet often enough to
-# gate a landing on.
-foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sameout slowrate cli)
+# `faults.sh neighbour` (a run beside eight broken ones, about 3 minutes) was
+# run by hand until 2026-12-18 (docs/robustness.md has its record).
+foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sameout slowrate cli neighbour)
   add_test(NAME fault_${c} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh ${c})
   set_tests_properties(fault_${c} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
 endforeach()
+set_tests_properties(fault_neighbour PROPERTIES TIMEOUT ${EDL_T600})
 # The libFuzzer targets (fuzz/): built with clang in their own folder, each run
 # for 25 s from its seed corpus (about 2 minutes of fuzzing; the first build
 # from a clean clone takes longer, hence the timeout). Not in the fuzz build itself.
