@@ -336,7 +336,9 @@ neighbour)
   for f in "$WORK"/solo/telemetry/*.csv; do
     cmp "$f" "$WORK/n/telemetry/$(basename "$f")" || fail "the neighbour's $(basename "$f") differs from a solo run"
   done
-  cmp "$WORK/solo/events.csv" "$WORK/n/events.csv" || fail "the neighbour's events differ from a solo run"
+  # The events, but for run_start's detail (the DDS domain each run took).
+  cmp <(grep -v ',orchestrator,run_start,' "$WORK/solo/events.csv") <(grep -v ',orchestrator,run_start,' "$WORK/n/events.csv") ||
+    fail "the neighbour's events differ from a solo run"
   pass "neighbour: ok and byte-identical to a solo run while 8 runs beside it were broken and a stranger visited its domain"
   ;;
 *) fail "unknown case $case_name" ;;

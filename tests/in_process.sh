@@ -26,9 +26,12 @@ run in_all "$T" --single-process --set run.publish=all
 run in_dds "$T" --single-process --set terrain.server.transport=dds --set run.publish=none
 for r in in_none in_all in_dds; do
   [[ $(json "$WORK/$r/summary.json" "j['status']") == ok ]] || fail "$r: status not ok"
-  for f in $(cd "$WORK/six" && ls telemetry/*.csv) events.csv statemachine_events.csv; do
+  for f in $(cd "$WORK/six" && ls telemetry/*.csv) statemachine_events.csv; do
     cmp "$WORK/six/$f" "$WORK/$r/$f" || fail "$r: $f differs from the six-process run"
   done
+  # The events, but for run_start's detail (the DDS domain the run took).
+  cmp <(grep -v ',orchestrator,run_start,' "$WORK/six/events.csv") <(grep -v ',orchestrator,run_start,' "$WORK/$r/events.csv") ||
+    fail "$r: events.csv differs from the six-process run"
   q() { json "$1" "[(i['name'], i['queries'], i['requested'], i['coarser'], i['backup'], i['unanswered'], i['runs']) for i in j['instruments']]"; }
   [[ "$(q "$WORK/six/terrain_report.json")" == "$(q "$WORK/$r/terrain_report.json")" ]] || fail "$r: terrain report query counts differ"
   # One process: every service has the orchestrator's pid.

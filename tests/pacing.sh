@@ -46,9 +46,11 @@ S="$WORK/skip/summary.json"
 [[ $(json "$S" "j['status']") == ok ]] || fail "skip: status not ok"
 [[ $(json "$S" "j['overruns'] > 0.9 * j['steps'] and j['deferred_steps'] > 0") == True ]] ||
   fail "skip: overruns $(json "$S" "j['overruns']"), deferred $(json "$S" "j['deferred_steps']") of $(json "$S" "j['steps']") steps"
-for f in $(cd "$WORK/ref" && ls telemetry/*.csv) events.csv; do
+for f in $(cd "$WORK/ref" && ls telemetry/*.csv); do
   cmp "$WORK/ref/$f" "$WORK/skip/$f" || fail "skip: $f differs from the unpaced run"
 done
+cmp <(grep -v ',orchestrator,run_start,' "$WORK/ref/events.csv") <(grep -v ',orchestrator,run_start,' "$WORK/skip/events.csv") ||
+  fail "skip: events.csv differs from the unpaced run"
 pass "overrun_policy skip: $(json "$S" "j['deferred_steps']") steps recorded late, telemetry identical"
 
 # 3. abort: the first overrun ends the run, with every step before it on disk.

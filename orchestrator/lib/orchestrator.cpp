@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
@@ -146,6 +147,7 @@ struct Orchestrator::Impl {
   std::unique_ptr<InProcessServices> host;  // the services, when hosted in process
   Publish publish{Publish::kAll};
   ~Impl() {
+    StopRecorder();
     host.reset();  // before the participant its writers live on
     if (participant) participant->listener().SetOnLost(nullptr);
     if (summary_fd >= 0) ::close(summary_fd);
@@ -196,19 +198,101 @@ struct Orchestrator::Impl {
         backlog.emplace_back(std::move(unrecorded_states), std::move(unrecorded));
         ++deferred_steps;
       } else {
-        RecordStep(unrecorded_states, unrecorded);
+        Record(std::move(unrecorded_states), std::move(unrecorded));
       }
     }
     for (int i = 0; i < (late ? 0 : 8) && !backlog.empty(); ++i) {
-      RecordStep(backlog.front().first, backlog.front().second);
+      Record(std::move(backlog.front().first), std::move(backlog.front().second));
       backlog.pop_front();
     }
   }
   void RecordBacklog() {
     while (!backlog.empty()) {
-      RecordStep(backlog.front().first, backlog.front().second);
+      Record(std::move(backlog.front().first), std::move(backlog.front().second));
       backlog.pop_front();
     }
+  }
+
+  // The recorder: a thread that formats and writes the telemetry of each
+  // step handed to it, in order, so the stepping thread never waits for the
+  // disk (a write that blocks in the kernel's writeback, a flush) or spends
+  // its time formatting numbers. A write error stops it; the loop sees
+  // recorder_failed at its next step and ends the run with the error.
+  struct RecordJob {
+    std::vector<msg::BodyState> states;
+    StepData data;
+  };
+  static constexpr std::size_t kRecorderQueue = 100000;  // steps; the stepping thread waits beyond
+  std::thread recorder;
+  std::mutex rec_mutex;
+  std::condition_variable rec_cv;     // work or stop, for the recorder
+  std::condition_variable rec_space;  // room in the queue, for the stepping thread
+  std::deque<RecordJob> rec_queue;
+  bool rec_stop{false};
+  std::string rec_error;              // guarded by rec_mutex
+  std::atomic<bool> recorder_failed{false};
+
+  // The recorder takes the queue in batches (kRecorderBatch steps, or
+  // whatever is there every 100 ms), so the stepping thread wakes it a few
+  // times a second, not once a step.
+  static constexpr std::size_t kRecorderBatch = 256;
+  void StartRecorder() {
+    recorder = std::thread([this] {
+      std::deque<RecordJob> batch;
+      std::unique_lock<std::mutex> lock(rec_mutex);
+      while (true) {
+        rec_cv.wait_for(lock, std::chrono::milliseconds(100),
+                        [&] { return rec_stop || rec_queue.size() >= kRecorderBatch; });
+        const bool stopping = rec_stop;
+        batch.swap(rec_queue);
+        rec_space.notify_all();
+        lock.unlock();
+        try {
+          for (const RecordJob& job : batch) RecordStep(job.states, job.data);
+          if (batch.empty()) FlushTelemetry();  // at least every 100 ms of wall time
+        } catch (const std::exception& e) {
+          lock.lock();
+          rec_error = e.what();
+          recorder_failed = true;
+          rec_queue.clear();
+          rec_space.notify_all();
+          break;
+        }
+        batch.clear();
+        lock.lock();
+        if (stopping && rec_queue.empty()) break;
+      }
+    });
+  }
+  // Hands a step to the recorder (or records it here if there is none).
+  void Record(std::vector<msg::BodyState> at, StepData d) {
+    if (!recorder.joinable()) {
+      RecordStep(at, d);
+      return;
+    }
+    std::unique_lock<std::mutex> lock(rec_mutex);
+    rec_space.wait(lock, [&] { return rec_queue.size() < kRecorderQueue || recorder_failed; });
+    if (recorder_failed) return;
+    rec_queue.push_back({std::move(at), std::move(d)});
+    if (rec_queue.size() == kRecorderBatch) rec_cv.notify_one();
+  }
+  // Writes everything handed over and ends the recorder; returns its error
+  // ("" if none).
+  std::string StopRecorder() {
+    if (recorder.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(rec_mutex);
+        rec_stop = true;
+      }
+      rec_cv.notify_all();
+      recorder.join();
+    }
+    std::lock_guard<std::mutex> lock(rec_mutex);
+    return rec_error;
+  }
+  std::string RecorderError() {
+    std::lock_guard<std::mutex> lock(rec_mutex);
+    return rec_error;
   }
 
   struct ServiceRecord {
@@ -603,9 +687,16 @@ struct Orchestrator::Impl {
     // cost a system call per file per step.
     const auto now = Clock::now();
     if (now - last_flush > std::chrono::milliseconds(100)) {
-      FlushAll();
+      FlushTelemetry();
       last_flush = now;
     }
+  }
+
+  // The recorder's files (events.csv is the stepping thread's: AddEvent).
+  void FlushTelemetry() {
+    for (auto& f : body_csv) f->Flush();
+    for (auto& f : alt_csv) f->Flush();
+    if (effort_csv) effort_csv->Flush();
   }
 
   void FlushAll() {
@@ -633,6 +724,7 @@ struct Orchestrator::Impl {
     const auto wall0 = Clock::now();
     loop_start = wall0;
     bool behind = false;  // paced: this step's tick is late (the last step overran)
+    StartRecorder();
     AddEvent(0, 0, "orchestrator", "run_start", "domain " + std::to_string(opt.domain_id));
     for (std::uint64_t k = 0;; ++k) {
       if (k > 0) t += dt;
@@ -658,6 +750,10 @@ struct Orchestrator::Impl {
           Fail("step " + std::to_string(k) + ": " + CheckHealth());
           return;
         }
+      }
+      if (recorder_failed) {
+        Fail(RecorderError());
+        return;
       }
       msg::Tick tick;
       tick.run_id(opt.run_id);
@@ -807,14 +903,14 @@ struct Orchestrator::Impl {
         AddEvent(k, t, "orchestrator", "run_end", end_reason);
         RecordPending();
         RecordBacklog();
-        RecordStep(states, d);
+        Record(std::move(states), std::move(d));
         return;
       }
       if (params.time.max_time > 0 && t + dt >= params.time.max_time) {
         Fail("max_time_s reached at t = " + std::to_string(ToSeconds(t + dt)) + " s before the end condition");
         RecordPending();
         RecordBacklog();
-        RecordStep(states, d);
+        Record(std::move(states), std::move(d));
         return;
       }
       // Step k is relayed in Tick(k+1) and recorded once that is out.
@@ -995,6 +1091,8 @@ int Orchestrator::Run() {
     try {
       m.RecordPending();
       m.RecordBacklog();
+      const std::string rec_error = m.StopRecorder();
+      if (!rec_error.empty()) m.Fail(rec_error);
       m.FlushAll();
     } catch (const std::exception& e) {
       m.Fail(e.what());
