@@ -31,3 +31,7 @@ target_compile_definitions(edl_bench_aero PRIVATE EDL_SCENARIO_DATA_DIR="${PROJE
 add_executable(edl_bench_terrain_buffer terrain_buffer.cpp)
 edl_target_defaults(edl_bench_terrain_buffer)
 target_link_libraries(edl_bench_terrain_buffer PRIVATE edl_terrain_view benchmark::benchmark)
+# The idealised floor of the six-process step protocol (bench/lockstep.sh).
+add_executable(edl_bench_protocol protocol_floor.cpp)
+edl_target_defaults(edl_bench_protocol)
+target_link_libraries(edl_bench_protocol PRIVATE edl_common)
