@@ -8,10 +8,12 @@
 // instruments the terrain's, each forwarding it; the orchestrator waits for
 // the dynamics', the instruments' and the state machine's, then ticks k+1.
 //   edl_bench_protocol DOMAIN STEPS     (forks the five services itself)
-// Prints JSON: steps, loop_wall_s, steps_per_s, us_per_step.
+// Prints JSON: steps, loop_wall_s, steps_per_s, us_per_step, the slowest
+// step and the steps over 50 ms.
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -171,8 +173,10 @@ int main(int argc, char** argv) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the services' own matching
   const auto t0 = Clock::now();
-  std::uint64_t done = 0;
+  std::uint64_t done = 0, over_50ms = 0;
+  double max_step_s = 0.0;
   for (std::uint64_t k = 0; k < steps; ++k) {
+    const auto s0 = Clock::now();
     msg::Tick t;
     t.run_id(kRun);
     t.step(k);
@@ -190,6 +194,9 @@ int main(int argc, char** argv) {
       a->EraseBefore(k + 1);
     }
     done = k + 1;
+    const double step_s = std::chrono::duration<double>(Clock::now() - s0).count();
+    max_step_s = std::max(max_step_s, step_s);
+    over_50ms += step_s > 0.05 ? 1 : 0;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   int rc = done == steps ? 0 : 1;
@@ -198,7 +205,9 @@ int main(int argc, char** argv) {
     waitpid(c, &st, 0);
     if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) rc = 1;
   }
-  std::printf("{\"steps\": %llu, \"loop_wall_s\": %.6f, \"steps_per_s\": %.1f, \"us_per_step\": %.1f}\n",
-              static_cast<unsigned long long>(done), wall, static_cast<double>(done) / wall, 1e6 * wall / static_cast<double>(done));
+  std::printf("{\"steps\": %llu, \"loop_wall_s\": %.6f, \"steps_per_s\": %.1f, \"us_per_step\": %.1f, "
+              "\"max_step_ms\": %.3f, \"steps_over_50ms\": %llu}\n",
+              static_cast<unsigned long long>(done), wall, static_cast<double>(done) / wall, 1e6 * wall / static_cast<double>(done),
+              1e3 * max_step_s, static_cast<unsigned long long>(over_50ms));
   return rc;
 }
