@@ -60,3 +60,18 @@ rc=0
 err=$(json "$WORK/abort/summary.json" "j['error']")
 grep -q "overran its real-time deadline (overrun_policy: abort)" <<< "$err" || fail "abort: error '$err'"
 pass "overrun_policy abort: $err"
+
+# 4. A paced run that cannot keep up gives its real-time priority up after
+# 1 s behind its schedule (at SCHED_FIFO it would hold a CPU from the host).
+run hog scenarios/pathfinder.yaml --single-process --rate 20000 --set run.publish=none
+python3 - "$WORK/hog/summary.json" <<'PY' || fail "a run behind its schedule kept real-time priority: $(json "$WORK/hog/summary.json" "j['realtime']")"
+import json, sys
+j = json.load(open(sys.argv[1]))
+rt = j["realtime"]
+assert j["status"] == "ok" and j["slips"] > 0.9 * j["steps"], (j["status"], j["slips"], j["steps"])
+if rt["sched_fifo"]:
+    assert rt["dropped"] and "behind its schedule" in rt["dropped"], rt
+    assert j["loop_wall_s"] > 1.0, j["loop_wall_s"]
+PY
+pass "a run behind its schedule for 1 s gives real-time scheduling up: $(json "$WORK/hog/summary.json" "j['realtime']['dropped']")"
+

@@ -67,4 +67,14 @@ RealtimeResult ApplyRealtime(int priority) {
   return r;
 }
 
+void DropRealtime() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::atoi(t.path().filename().c_str()));
+    if (tid > 0) ::sched_setscheduler(tid, SCHED_OTHER, &sp);
+  }
+}
+
 }  // namespace edl

@@ -334,6 +334,13 @@ struct Orchestrator::Impl {
   std::uint64_t deferred_steps{0};  // overrun_policy skip: steps recorded later than their turn
   RealtimeResult realtime;        // paced: what ApplyRealtime could do for this process
   bool realtime_applied{false};
+  // A paced run behind its schedule for more than kRealtimeGiveUp of wall
+  // time gives its real-time priority up: at SCHED_FIFO a run that cannot
+  // keep up never sleeps and holds a CPU from everything else on the host
+  // (another paced run stalled 86 ms beside one that ran at 20,000 x real time).
+  static constexpr std::chrono::milliseconds kRealtimeGiveUp{1000};
+  Clock::time_point behind_since{};
+  std::string realtime_dropped;   // when and why, for the summary
   double peak_g{0}, peak_g_t{0}, peak_q{0}, peak_q_t{0};
   std::uint64_t total_rhs{0};
   std::string end_reason;
@@ -738,8 +745,20 @@ struct Orchestrator::Impl {
         const double due_ns = static_cast<double>(t) / params.rate;
         const auto due = due_ns >= 9.2e18 ? Clock::time_point::max()
                                           : wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(due_ns));
-        behind = k > 0 && Clock::now() > due;
+        const auto now = Clock::now();
+        behind = k > 0 && now > due;
         if (behind) ++slips;
+        if (!behind) {
+          behind_since = Clock::time_point{};
+        } else if (behind_since == Clock::time_point{}) {
+          behind_since = now;
+        } else if (realtime.fifo && realtime_dropped.empty() && now - behind_since > kRealtimeGiveUp) {
+          DropRealtime();
+          realtime_dropped = "at step " + std::to_string(k) + ", after " +
+                             std::to_string(std::chrono::duration<double>(now - behind_since).count()) +
+                             " s behind its schedule";
+          log->warn("gave up real-time scheduling {}", realtime_dropped);
+        }
         // In slices of at most 100 ms: a slow rate still beats and still
         // honours a stop request.
         while (Clock::now() < due && !stop) {
@@ -962,7 +981,8 @@ struct Orchestrator::Impl {
                          {"steps", v.size()}};
     }
     if (realtime_applied) {
-      j["realtime"] = {{"sched_fifo", realtime.fifo}, {"memory_locked", realtime.locked}, {"detail", realtime.detail}};
+      j["realtime"] = {{"sched_fifo", realtime.fifo}, {"memory_locked", realtime.locked}, {"detail", realtime.detail},
+                       {"dropped", realtime_dropped.empty() ? nlohmann::json(nullptr) : nlohmann::json(realtime_dropped)}};
     } else {
       j["realtime"] = nullptr;
     }

@@ -29,6 +29,9 @@ struct RealtimeResult {
   std::string detail;
 };
 RealtimeResult ApplyRealtime(int priority);
+// Back to SCHED_OTHER for every thread of the process (a paced run that has
+// fallen behind and would otherwise hold a CPU at real-time priority).
+void DropRealtime();
 
 // The environment variable `edl run` sets for its service processes in a
 // paced run: the SCHED_FIFO priority they apply at start-up.
