@@ -12,7 +12,7 @@ target_link_libraries(edl_common PUBLIC edl_config edl_idl spdlog::spdlog CLI11:
 # The QoS profile file ships beside the executables.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/../qos/edl_qos.xml ${CMAKE_BINARY_DIR}/bin/edl_qos.xml COPYONLY)
 
-edl_add_test(edl_common_test SOURCES test/config_test.cpp test/dds_type_test.cpp test/rng_test.cpp test/time_test.cpp LIBS edl_common)
+edl_add_test(edl_common_test SOURCES test/config_test.cpp test/dds_type_test.cpp test/rng_test.cpp test/time_test.cpp test/local_bus_test.cpp LIBS edl_common)
 
 # edl_planet: planet shape, geodetic coordinates, zonal gravity (pure, no DDS).
 add_library(edl_planet STATIC planet.cpp)
