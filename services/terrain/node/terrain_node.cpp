@@ -86,7 +86,10 @@ bool TerrainNode::Step(std::uint64_t k, SimTimeNs t, SimTimeNs dt) {
     out.height_above_terrain(s.alt() - out.height());
     for (int i = 0; i < 3; ++i) out.normal_P()[i] = a.answer.valid ? a.answer.normal_P[i] : 0.0;
     for (int i = 0; i < 4; ++i) out.q_PB()[i] = s.q_PB()[i];
-    out.source(a.source_index >= 0 ? config_.stack->source(static_cast<std::size_t>(a.source_index)).Describe() : "none");
+    if (source_names_.empty()) {
+      for (std::size_t i = 0; i < config_.stack->size(); ++i) source_names_.push_back(config_.stack->source(i).Describe());
+    }
+    out.source(a.source_index >= 0 ? source_names_.at(static_cast<std::size_t>(a.source_index)) : "none");
     writer_->Write(out);
     Ack().terrain().push_back(out);
   }

@@ -53,6 +53,9 @@ class TerrainNode : public ServiceNode {
 
  private:
   TerrainServiceConfig config_;
+  // Describe() of each source of the stack, made once (it formats text: per
+  // body per step it was 5 % of an in-process case).
+  std::vector<std::string> source_names_;
   std::unique_ptr<dds::Writer<msg::TerrainHeight, msg::TerrainHeightPubSubType>> writer_;
   std::unique_ptr<TerrainServer> server_;
   std::unique_ptr<DdsPatchSink::PatchWriter> patch_writer_;  // transport dds
