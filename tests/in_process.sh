@@ -14,16 +14,11 @@
 #     (equal to the telemetry); none puts nothing there.
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
-run() {  # name, edl run arguments...
-  local name=$1
-  shift
-  "$BIN/edl" run "$@" --out "$WORK/$name" > "$WORK/$name.txt" 2>&1 || { cat "$WORK/$name.txt"; fail "$name: edl run failed"; }
-}
 T=scenarios/pathfinder_terrain.yaml
-run six "$T"
-run in_none "$T" --single-process --set run.publish=none
-run in_all "$T" --single-process --set run.publish=all
-run in_dds "$T" --single-process --set terrain.server.transport=dds --set run.publish=none
+run_ok six "$T"
+run_ok in_none "$T" --single-process --set run.publish=none
+run_ok in_all "$T" --single-process --set run.publish=all
+run_ok in_dds "$T" --single-process --set terrain.server.transport=dds --set run.publish=none
 for r in in_none in_all in_dds; do
   [[ $(json "$WORK/$r/summary.json" "j['status']") == ok ]] || fail "$r: status not ok"
   for f in $(cd "$WORK/six" && ls telemetry/*.csv) statemachine_events.csv; do
@@ -41,7 +36,7 @@ done
 pass "terrain scenario: in process (publish none, all; patches in shared memory and on the local bus) = six processes, $(json "$WORK/six/summary.json" "j['steps']") steps"
 
 # 2. Paced: 3 s of simulated time at real time.
-run paced scenarios/pathfinder.yaml --single-process --rate 1 --set end.on=time --set end.time_s=3 --set run.publish=none
+run_ok paced scenarios/pathfinder.yaml --single-process --rate 1 --set end.on=time --set end.time_s=3 --set run.publish=none
 S="$WORK/paced/summary.json"
 python3 - "$S" <<'PY' || fail "in-process run not paced: $(json "$S" "(j['loop_wall_s'], j['simulated_s'], j['rate'])")"
 import json, sys
@@ -73,7 +68,7 @@ pass "a failing service: the same error in process and over DDS ($e1)"
 "$BIN/edl_test_visualiser_probe" 229 2 30 > "$WORK/probe.csv" 2> "$WORK/probe.err" &
 probe=$!
 sleep 1
-run vis scenarios/pathfinder.yaml --single-process --domain 229 --rate 1 --set end.on=time --set end.time_s=4 --set run.publish=states
+run_ok vis scenarios/pathfinder.yaml --single-process --domain 229 --rate 1 --set end.on=time --set end.time_s=4 --set run.publish=states
 wait $probe || { cat "$WORK/probe.err"; fail "publish states: the probe received nothing"; }
 python3 - "$WORK/probe.csv" "$WORK/vis/telemetry/entry_vehicle.csv" <<'PY' || fail "publish states: probe samples differ from telemetry"
 import csv, sys
@@ -87,7 +82,7 @@ PY
 "$BIN/edl_test_visualiser_probe" 229 2 8 > "$WORK/probe2.csv" 2> "$WORK/probe2.err" &
 probe=$!
 sleep 1
-run novis scenarios/pathfinder.yaml --single-process --domain 229 --rate 1 --set end.on=time --set end.time_s=3 --set run.publish=none
+run_ok novis scenarios/pathfinder.yaml --single-process --domain 229 --rate 1 --set end.on=time --set end.time_s=3 --set run.publish=none
 rc=0
 wait $probe || rc=$?
 [[ $rc != 0 && ! -s "$WORK/probe2.csv" ]] || fail "publish none: the probe received $(wc -l < "$WORK/probe2.csv") samples"

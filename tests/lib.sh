@@ -69,3 +69,11 @@ absurd_thruster_scenario() {
             - {command: throttle, target: absurd, value: 1.0}
 YAML
 }
+
+# run_ok NAME ARGS...: `edl run ARGS --out $WORK/NAME`, which must succeed
+# (its output in $WORK/NAME.txt, printed if it fails).
+run_ok() {
+  local name=$1
+  shift
+  "$BIN/edl" run "$@" --out "$WORK/$name" > "$WORK/$name.txt" 2>&1 || { cat "$WORK/$name.txt"; fail "$name: edl run failed"; }
+}

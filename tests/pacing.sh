@@ -7,14 +7,9 @@
 # bench/pacing.sh, not checked here.
 source "$(dirname "$0")/lib.sh"
 cd "$SRC"
-run() {  # name, edl run arguments...
-  local name=$1
-  shift
-  "$BIN/edl" run "$@" --out "$WORK/$name" > "$WORK/$name.txt" 2>&1 || { cat "$WORK/$name.txt"; fail "$name: edl run failed"; }
-}
 P=(scenarios/pathfinder.yaml --set end.on=time --set end.time_s=2)
 # 1. Six processes, paced at 50 Hz: the summary's pacing record.
-run six "${P[@]}" --set time.dt_s=0.02 --rate 1
+run_ok six "${P[@]}" --set time.dt_s=0.02 --rate 1
 python3 - "$WORK/six/summary.json" <<'PY' || fail "six processes: the pacing record of the summary is wrong"
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -34,14 +29,14 @@ for s in dynamics environment terrain instruments statemachine; do
   grep -q "paced run: SCHED_FIFO" "$WORK/six/logs/$s.log" || fail "$s did not log its real-time scheduling"
 done
 # An unpaced run asks for nothing.
-run fast "${P[@]}" --set time.dt_s=0.02 --single-process
+run_ok fast "${P[@]}" --set time.dt_s=0.02 --single-process
 [[ $(json "$WORK/fast/summary.json" "j['realtime'] is None and j['lateness_s'] is None") == True ]] || fail "unpaced run reports pacing"
 pass "paced six-process run: lateness, overruns, slips and real-time scheduling in the summary"
 
 # 2. overrun_policy skip at an impossible rate (every step overruns): the
 # recording is deferred, and the rows are those of the unpaced run.
-run skip "${P[@]}" --single-process --rate 20000 --set run.overrun_policy=skip --set run.publish=none
-run ref "${P[@]}" --single-process --set run.publish=none
+run_ok skip "${P[@]}" --single-process --rate 20000 --set run.overrun_policy=skip --set run.publish=none
+run_ok ref "${P[@]}" --single-process --set run.publish=none
 S="$WORK/skip/summary.json"
 [[ $(json "$S" "j['status']") == ok ]] || fail "skip: status not ok"
 [[ $(json "$S" "j['overruns'] > 0.9 * j['steps'] and j['deferred_steps'] > 0") == True ]] ||
@@ -63,7 +58,7 @@ pass "overrun_policy abort: $err"
 
 # 4. A paced run that cannot keep up gives its real-time priority up after
 # 1 s behind its schedule (at SCHED_FIFO it would hold a CPU from the host).
-run hog scenarios/pathfinder.yaml --single-process --rate 20000 --set run.publish=none
+run_ok hog scenarios/pathfinder.yaml --single-process --rate 20000 --set run.publish=none
 python3 - "$WORK/hog/summary.json" <<'PY' || fail "a run behind its schedule kept real-time priority: $(json "$WORK/hog/summary.json" "j['realtime']")"
 import json, sys
 j = json.load(open(sys.argv[1]))

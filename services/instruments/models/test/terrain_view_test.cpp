@@ -207,6 +207,17 @@ TEST(TerrainServerAndView, PointingJumpFallsBackToBackup) {
   EXPECT_GT(view.ServerStats().patches_generated, 0U);
 }
 
+// A terrain server over the flat sphere for one nadir altimeter on body 1.
+terrain::TerrainServer SphereServer(const terrain::TerrainServerConfig& sc, const std::string& segment_prefix) {
+  auto gen = std::make_shared<terrain::SampledSourceGenerator>(
+      std::make_shared<terrain::SphereTerrain>(terrain::SphereTerrainConfig{0.0}), sc.oracle.pyramid);
+  terrain::InstrumentPointing ip;
+  ip.name = "alt";
+  ip.body_id = 1;
+  ip.max_range = 1600.0;
+  return terrain::TerrainServer(sc, gen, {ip}, segment_prefix + std::to_string(::getpid()));
+}
+
 // Paced runs: the latency follows the measured generation time. At an
 // absurd rate factor (1e6 simulated seconds per wall second) a full budget
 // takes far longer than the configured 0.1 s, so uploads fall late; in
@@ -219,13 +230,7 @@ TEST(TerrainServerAndView, PacedLatencyFollowsMeasuredGeneration) {
     sc.oracle.samples = 11;
     sc.scheduler.latency_steps = 10;
     sc.paced_rate = rate;
-    auto gen = std::make_shared<terrain::SampledSourceGenerator>(
-        std::make_shared<terrain::SphereTerrain>(terrain::SphereTerrainConfig{0.0}), sc.oracle.pyramid);
-    terrain::InstrumentPointing ip;
-    ip.name = "alt";
-    ip.body_id = 1;
-    ip.max_range = 1600.0;
-    terrain::TerrainServer server(sc, gen, {ip}, "/edl-test-paced-" + std::to_string(::getpid()));
+    terrain::TerrainServer server = SphereServer(sc, "/edl-test-paced-");
     terrain::BodyKinematics b;
     b.body_id = 1;
     const Vec3 p0 = FromSpherical(0.3, -0.4, kR + 1200.0);
@@ -261,13 +266,7 @@ TEST(TerrainServerAndView, LatencyInSecondsHoldsAcrossAStepChange) {
   sc.oracle.reference_radius = kR;
   sc.oracle.latency = 0.1;
   sc.scheduler.latency_steps = 10;
-  auto gen = std::make_shared<terrain::SampledSourceGenerator>(
-      std::make_shared<terrain::SphereTerrain>(terrain::SphereTerrainConfig{0.0}), sc.oracle.pyramid);
-  terrain::InstrumentPointing ip;
-  ip.name = "alt";
-  ip.body_id = 1;
-  ip.max_range = 1600.0;
-  terrain::TerrainServer server(sc, gen, {ip}, "/edl-test-latency-" + std::to_string(::getpid()));
+  terrain::TerrainServer server = SphereServer(sc, "/edl-test-latency-");
   terrain::BodyKinematics b;
   b.body_id = 1;
   b.p_PB_P = FromSpherical(0.3, -0.4, kR + 1200.0);
