@@ -12,8 +12,6 @@
 namespace edl::dyn {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 Vec3 Vec3Of(const config::Node& n, const std::string& key, const Vec3& fallback) {
   if (!n.Has(key)) return fallback;
   const std::vector<double> v = n.Numbers(key);
