@@ -76,13 +76,19 @@ orphans)
   "$BIN/edl" run scenarios/pathfinder.yaml "${long[@]}" --domain "$dom" --out "$WORK/a" > "$WORK/a.txt" 2>&1 &
   pa=$!
   wait_rows "$WORK/a" 50
+  # One orphan is held stopped, so the run's processes certainly outlive edl
+  # while the second run tries the domain (left alone they end within a
+  # second, sooner than a slow build's second edl gets to the lock).
+  pt=$(pid_of edl-terrain $pa)
+  [[ -n $pt ]] || fail "no terrain process in the run"
+  kill -STOP "$pt"
   kill -9 $pa
   wait $pa 2> /dev/null || true
-  # The run's processes live on for a moment: the domain is still theirs.
   rc=0
   "$BIN/edl" run scenarios/pathfinder.yaml "${short[@]}" --domain "$dom" --out "$WORK/b" > "$WORK/b.txt" 2>&1 || rc=$?
   [[ $rc == 2 ]] || { cat "$WORK/b.txt"; fail "a second run took domain $dom while the orphans of the first held it (exit $rc)"; }
   grep -q "in use" "$WORK/b.txt" || fail "the refusal does not say the domain is in use: $(cat "$WORK/b.txt")"
+  kill -CONT "$pt"
   gone $pa 10
   [[ -f $(S "$WORK/a") ]] || fail "the orphaned run wrote no summary"
   [[ $(json "$(S "$WORK/a")" "j['status']") == error ]] || fail "the orphaned run's status is not error"
