@@ -53,6 +53,8 @@ add_subdirectory(services/terrain)
 add_subdirectory(services/instruments)
 add_subdirectory(services/statemachine)
 add_subdirectory(orchestrator)
+add_subdirectory(batch)
+add_subdirectory(report)
 add_subdirectory(tests)
 add_subdirectory(bench)
 # libFuzzer targets (clang only): cmake --preset fuzz.

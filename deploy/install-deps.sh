@@ -15,6 +15,8 @@ PACKAGES=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev
   # logging, JSON for summaries
   libspdlog-dev libfmt-dev nlohmann-json3-dev
+  # batch campaigns: the SQLite ledger (and the sqlite3 shell to read it)
+  libsqlite3-dev sqlite3
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # state-machine picture: libgvc/libcgraph and the dot/svg plugins
@@ -25,6 +27,14 @@ PACKAGES=(
   iproute2 procps psmisc python3
   # packet loss on a test link between namespaces (terrain_patch_netns)
   nftables
+  # campaign report (`edl report`, report/edl_report.py): plots with matplotlib (Agg), numpy
+  python3-matplotlib python3-numpy
+  # batch campaigns on Slurm (tests/slurm_lib.sh starts a private single-node
+  # cluster: munged, slurmctld, slurmd; sbatch/squeue/scancel from
+  # slurm-client). Slurm 22.05; no slurmdbd, so no sacct. The system slurmctld
+  # and slurmd services need /etc/slurm/slurm.conf and do not start; a system
+  # munged may, and does not matter (the tests run their own).
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -20,7 +20,7 @@ target_link_libraries(edl-orchestrator PRIVATE edl_orchestrator)
 
 add_executable(edl edl_main.cpp)
 edl_target_defaults(edl)
-target_link_libraries(edl PRIVATE edl_orchestrator)
+target_link_libraries(edl PRIVATE edl_orchestrator edl_batch)
 
 # The scenario check links no DDS: its test validates the shipped scenarios,
 # and scenario_check_no_dds fails if the executable needs libfastrtps.

@@ -1,7 +1,8 @@
 // edl: the command-line front end. `edl run` validates a scenario, starts the
 // five services and the orchestrator on this host (or hosts them all in this
 // process with --single-process, in_process.hpp), supervises them and prints
-// the event timeline. `edl validate` only checks a scenario.
+// the event timeline. `edl validate` only checks a scenario. `edl batch` runs
+// a campaign of cases (batch/, docs/batch.md); `edl report` draws its pictures.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "edl/batch/launcher.hpp"
 #include "edl/config.hpp"
 #include "edl/domain.hpp"
 #include "edl/sys.hpp"
@@ -588,6 +590,20 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "check a scenario without running it");
   validate->add_option("scenario", vscenario, "scenario YAML file")->required();
   validate->add_option("--set", voverrides, "override a scenario value: key.path=value (repeatable)");
+  std::string bcampaign, bout, bresume, bstatus, bcheck;
+  int bslots = -1;
+  auto* batch = app.add_subcommand("batch", "run a campaign of cases (Monte Carlo, grid, list; docs/batch.md)");
+  batch->add_option("campaign", bcampaign, "campaign YAML file");
+  batch->add_option("--out", bout, "the campaign folder (ledger, results.csv, cases/)");
+  batch->add_option("--resume", bresume, "go on with the campaign in this folder");
+  batch->add_option("--status", bstatus, "print the state of the campaign in this folder");
+  batch->add_option("--check", bcheck, "check a campaign file and print its cases, running none");
+  batch->add_option("--slots", bslots, "cases at a time on this host (overrides resources.local.slots)")
+      ->check(CLI::Range(0, 4096));
+  std::string rdir, routput;
+  auto* report = app.add_subcommand("report", "draw a campaign's pictures into DIR/report (PNG and SVG)");
+  report->add_option("dir", rdir, "the campaign folder")->required();
+  report->add_option("--output", routput, "the output a grid study's contours show (default: the first)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -597,6 +613,43 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   if (*run) return RunScenario(ra);
+  if (*batch) {
+    const int modes = !bcampaign.empty() + !bresume.empty() + !bstatus.empty() + !bcheck.empty();
+    if (modes != 1 || (!bcampaign.empty() && bout.empty()) || (bcampaign.empty() && !bout.empty())) {
+      std::cerr << "edl batch: give CAMPAIGN.yaml --out DIR, or --resume DIR, or --status DIR, or --check CAMPAIGN.yaml\n";
+      return 2;
+    }
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (!bcheck.empty()) return edl::batch::CheckCampaign(bcheck, cores);
+    if (!bstatus.empty()) return edl::batch::PrintStatus(bstatus);
+    edl::batch::BatchOptions bo;
+    bo.campaign_file = bcampaign;
+    bo.out_dir = bresume.empty() ? bout : bresume;
+    bo.resume = !bresume.empty();
+    bo.edl_exe = (edl::ExecutableDir() / "edl").string();
+    bo.local_cores = cores;
+    if (bslots >= 0) bo.local_slots = bslots;
+    bo.tty = ::isatty(1) != 0;
+    return edl::batch::RunBatch(bo);
+  }
+  if (*report) {
+    const fs::path bin = edl::ExecutableDir();
+    // The script names Debian's /usr/bin/python3 (with python3-matplotlib
+    // and python3-numpy) on its first line; a python3 earlier on PATH (a
+    // pyenv, a venv) may lack them.
+    std::vector<std::string> args = {(bin / "edl-report.py").string(), rdir, "--terrain-sampler",
+                                     (bin / "edl-terrain-sample").string()};
+    if (!routput.empty()) {
+      args.push_back("--output");
+      args.push_back(routput);
+    }
+    std::vector<char*> words;
+    for (auto& x : args) words.push_back(x.data());
+    words.push_back(nullptr);
+    ::execv(words[0], words.data());
+    std::cerr << "edl report: cannot run " << args[0] << ": " << std::strerror(errno) << "\n";
+    return 1;
+  }
   try {
     auto doc = edl::config::LoadFile(vscenario);
     edl::config::ApplyOverrides(doc, voverrides);

@@ -54,6 +54,15 @@ foreach(c orphans stranger stopped killorch diskfull exitnow lockdir shmsweep sa
   set_tests_properties(fault_${c} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
 endforeach()
 set_tests_properties(fault_neighbour PROPERTIES TIMEOUT ${EDL_T600})
+# Batch campaigns on this host (issue 12): 1 vs 2 slots, kill -9 and
+# --resume, retries of a failing and a hanging case, bad campaign files.
+foreach(p slots resume retry bad)
+  add_test(NAME batch_${p} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch.sh ${p})
+  set_tests_properties(batch_${p} PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
+endforeach()
+# Across three hosts (network namespaces; root), one lost mid-campaign.
+add_test(NAME batch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_netns.sh)
+set_tests_properties(batch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
 # The libFuzzer targets (fuzz/): built with clang in their own folder, each run
 # for 25 s from its seed corpus (about 2 minutes of fuzzing; the first build
 # from a clean clone takes longer, hence the timeout). Not in the fuzz build itself.

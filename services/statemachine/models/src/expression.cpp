@@ -1,6 +1,7 @@
 #include "edl/sm/expression.hpp"
 
 #include <array>
+#include <cmath>
 #include <charconv>
 #include <system_error>
 #include <utility>
@@ -19,7 +20,7 @@ namespace {
 
 enum class Tok {
   kNumber, kName, kTrue, kFalse, kAnd, kOr, kNot, kPlus, kMinus, kStar, kSlash,
-  kLt, kLe, kGt, kGe, kEq, kNe, kLParen, kRParen, kEnd
+  kLt, kLe, kGt, kGe, kEq, kNe, kLParen, kRParen, kComma, kEnd
 };
 
 struct Token {
@@ -122,6 +123,7 @@ std::vector<Token> Lex(std::string_view text) {
       case '/': kind = Tok::kSlash; break;
       case '(': kind = Tok::kLParen; break;
       case ')': kind = Tok::kRParen; break;
+      case ',': kind = Tok::kComma; break;
       case '<':
         kind = two('=') ? Tok::kLe : Tok::kLt;
         len = two('=') ? 2 : 1;
@@ -209,7 +211,7 @@ class ExpressionParser {
       if (stack_ > Expression::kMaxDepth) {
         throw ParseError(Peek().column, "expression is nested too deeply");
       }
-    } else if (op != Op::kNeg && op != Op::kNot) {
+    } else if (op != Op::kNeg && op != Op::kNot && op != Op::kCall1) {
       --stack_;
     }
   }
@@ -315,6 +317,10 @@ class ExpressionParser {
         return;
       case Tok::kName: {
         Next();
+        if (Peek().kind == Tok::kLParen) {
+          ParseCall(tok);
+          return;
+        }
         const std::optional<std::size_t> slot = resolver_ ? resolver_(tok.text) : std::nullopt;
         if (!slot) throw ParseError(tok.column, "unknown name " + Quote(tok.text));
         AddName(tok.text, *slot);
@@ -350,6 +356,35 @@ class ExpressionParser {
     throw ParseError(tok.column, detail);
   }
 
+  // name "(" [ expression { "," expression } ] ")": one of the functions of
+  // Expression::Function, with its number of arguments.
+  void ParseCall(const Token& name) {
+    DepthGuard g(*this);
+    const auto fn = Expression::FindFunction(name.text);
+    if (!fn) throw ParseError(name.column, "unknown function " + Quote(name.text));
+    const std::size_t want = Expression::Arity(*fn);
+    Next();  // "("
+    std::size_t args = 0;
+    if (Peek().kind != Tok::kRParen) {
+      for (;;) {
+        ParseOr();
+        ++args;
+        if (Peek().kind != Tok::kComma) break;
+        Next();
+      }
+    }
+    if (Peek().kind != Tok::kRParen) {
+      const std::string found = Peek().kind == Tok::kEnd ? std::string("end of expression") : Quote(Peek().text);
+      throw ParseError(Peek().column, "expected ',' or ')' in the arguments of " + Quote(name.text) + ", found " + found);
+    }
+    Next();
+    if (args != want) {
+      throw ParseError(name.column, Quote(name.text) + " takes " + std::to_string(want) + " argument" +
+                                        (want == 1 ? "" : "s") + ", got " + std::to_string(args));
+    }
+    Emit(want == 1 ? Expression::Op::kCall1 : Expression::Op::kCall2, 0.0, static_cast<std::size_t>(*fn));
+  }
+
   void AddName(std::string_view name, std::size_t slot) {
     for (const std::string& existing : expr_.names_) {
       if (existing == name) return;
@@ -367,6 +402,75 @@ class ExpressionParser {
   Expression expr_;
 };
 
+namespace {
+struct FunctionInfo {
+  std::string_view name;
+  Expression::Function fn;
+  std::size_t arity;
+};
+constexpr std::array<FunctionInfo, 19> kFunctions = {{
+    {"abs", Expression::Function::kAbs, 1},     {"sqrt", Expression::Function::kSqrt, 1},
+    {"exp", Expression::Function::kExp, 1},     {"log", Expression::Function::kLog, 1},
+    {"log10", Expression::Function::kLog10, 1}, {"sin", Expression::Function::kSin, 1},
+    {"cos", Expression::Function::kCos, 1},     {"tan", Expression::Function::kTan, 1},
+    {"asin", Expression::Function::kAsin, 1},   {"acos", Expression::Function::kAcos, 1},
+    {"atan", Expression::Function::kAtan, 1},   {"deg2rad", Expression::Function::kDeg2Rad, 1},
+    {"rad2deg", Expression::Function::kRad2Deg, 1}, {"floor", Expression::Function::kFloor, 1},
+    {"atan2", Expression::Function::kAtan2, 2}, {"hypot", Expression::Function::kHypot, 2},
+    {"pow", Expression::Function::kPow, 2},     {"min", Expression::Function::kMin, 2},
+    {"max", Expression::Function::kMax, 2},
+}};
+
+double Apply1(Expression::Function f, double x) {
+  using F = Expression::Function;
+  constexpr double kPi = 3.141592653589793238462643383279502884;
+  switch (f) {
+    case F::kAbs: return std::fabs(x);
+    case F::kSqrt: return std::sqrt(x);
+    case F::kExp: return std::exp(x);
+    case F::kLog: return std::log(x);
+    case F::kLog10: return std::log10(x);
+    case F::kSin: return std::sin(x);
+    case F::kCos: return std::cos(x);
+    case F::kTan: return std::tan(x);
+    case F::kAsin: return std::asin(x);
+    case F::kAcos: return std::acos(x);
+    case F::kAtan: return std::atan(x);
+    case F::kDeg2Rad: return x * (kPi / 180.0);
+    case F::kRad2Deg: return x * (180.0 / kPi);
+    case F::kFloor: return std::floor(x);
+    default: return std::nan("");
+  }
+}
+
+double Apply2(Expression::Function f, double a, double b) {
+  using F = Expression::Function;
+  switch (f) {
+    case F::kAtan2: return std::atan2(a, b);
+    case F::kHypot: return std::hypot(a, b);
+    case F::kPow: return std::pow(a, b);
+    // NaN in, NaN out (std::fmin/fmax would drop a NaN argument).
+    case F::kMin: return std::isnan(a) || std::isnan(b) ? std::nan("") : std::fmin(a, b);
+    case F::kMax: return std::isnan(a) || std::isnan(b) ? std::nan("") : std::fmax(a, b);
+    default: return std::nan("");
+  }
+}
+}  // namespace
+
+std::optional<Expression::Function> Expression::FindFunction(std::string_view name) {
+  for (const FunctionInfo& f : kFunctions) {
+    if (f.name == name) return f.fn;
+  }
+  return std::nullopt;
+}
+
+std::size_t Expression::Arity(Function fn) {
+  for (const FunctionInfo& f : kFunctions) {
+    if (f.fn == fn) return f.arity;
+  }
+  return 0;
+}
+
 Expression Expression::Parse(std::string_view text, const VariableResolver& resolver) {
   return ExpressionParser(text, resolver).Run();
 }
@@ -382,6 +486,7 @@ double Expression::Evaluate(const Variables& vars) const {
       case Op::kVar: st[sp++] = vars[in.slot]; break;
       case Op::kNeg: st[sp - 1] = -st[sp - 1]; break;
       case Op::kNot: st[sp - 1] = b(!IsTrue(st[sp - 1])); break;
+      case Op::kCall1: st[sp - 1] = Apply1(static_cast<Function>(in.slot), st[sp - 1]); break;
       default: {
         const double r = st[--sp];
         double& l = st[sp - 1];
@@ -398,6 +503,7 @@ double Expression::Evaluate(const Variables& vars) const {
           case Op::kNe: l = b(l != r); break;
           case Op::kAnd: l = b(IsTrue(l) && IsTrue(r)); break;
           case Op::kOr: l = b(IsTrue(l) || IsTrue(r)); break;
+          case Op::kCall2: l = Apply2(static_cast<Function>(in.slot), l, r); break;
           default: break;
         }
       }

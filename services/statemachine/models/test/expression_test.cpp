@@ -206,5 +206,74 @@ TEST(ExpressionOffNominal, KeywordsAreNotNames) {
   EXPECT_NO_THROW(Expression::Parse("order + notice + android", any));
 }
 
+// Functions: values against <cmath> identities and known values.
+TEST(ExpressionFunctions, KnownValues) {
+  const double pi = std::acos(-1.0);
+  EXPECT_DOUBLE_EQ(Eval("sqrt(16)"), 4.0);
+  EXPECT_DOUBLE_EQ(Eval("abs(-x)"), 2.0);
+  EXPECT_DOUBLE_EQ(Eval("deg2rad(180)"), pi);
+  EXPECT_DOUBLE_EQ(Eval("rad2deg(atan2(1, 1))"), 45.0);
+  EXPECT_DOUBLE_EQ(Eval("hypot(3, 4)"), 5.0);
+  EXPECT_DOUBLE_EQ(Eval("pow(x, y)"), 8.0);
+  EXPECT_DOUBLE_EQ(Eval("min(x, y) + max(x, y)"), 5.0);
+  EXPECT_DOUBLE_EQ(Eval("log(exp(1.5))"), 1.5);
+  EXPECT_DOUBLE_EQ(Eval("log10(1000)"), 3.0);
+  EXPECT_DOUBLE_EQ(Eval("floor(-2.5)"), -3.0);
+  EXPECT_NEAR(Eval("sin(deg2rad(30))"), 0.5, 1e-15);
+  EXPECT_NEAR(Eval("cos(deg2rad(60))"), 0.5, 1e-15);
+  EXPECT_NEAR(Eval("tan(deg2rad(45))"), 1.0, 1e-15);
+  EXPECT_NEAR(Eval("rad2deg(asin(0.5)) + rad2deg(acos(0.5)) + rad2deg(atan(1))"), 30.0 + 60.0 + 45.0, 1e-12);
+  // Nested calls, arguments that are whole expressions, precedence around a call.
+  EXPECT_DOUBLE_EQ(Eval("2 * max(x + 1, min(y, 10)) - 1"), 5.0);
+  EXPECT_DOUBLE_EQ(Eval("-sqrt(4) * 3"), -6.0);
+  EXPECT_EQ(Eval("max(x, y) > 2 and not min(z, 1)"), 1.0);
+}
+
+// A great-circle distance written in the grammar (haversine) against the
+// known quarter meridian: from the equator to the pole on a unit sphere.
+TEST(ExpressionFunctions, HaversineDistance) {
+  const std::map<std::string, std::size_t, std::less<>> slots = {{"lat1", 0}, {"lon1", 1}, {"lat2", 2}, {"lon2", 3}};
+  const VariableResolver r = [&](std::string_view n) -> std::optional<std::size_t> {
+    const auto it = slots.find(n);
+    if (it == slots.end()) return std::nullopt;
+    return it->second;
+  };
+  const Expression e = Expression::Parse(
+      "2 * asin(sqrt(pow(sin(deg2rad(lat2 - lat1) / 2), 2) + cos(deg2rad(lat1)) * cos(deg2rad(lat2)) * "
+      "pow(sin(deg2rad(lon2 - lon1) / 2), 2)))",
+      r);
+  EXPECT_NEAR(e.Evaluate({0.0, 10.0, 90.0, 10.0}), std::acos(-1.0) / 2, 1e-15);
+  EXPECT_NEAR(e.Evaluate({0.0, 0.0, 0.0, 90.0}), std::acos(-1.0) / 2, 1e-15);
+}
+
+TEST(ExpressionFunctions, NanAndDomainFollowCmath) {
+  EXPECT_TRUE(std::isnan(Eval("sqrt(-1)")));
+  EXPECT_TRUE(std::isnan(Eval("log(-1)")));
+  EXPECT_TRUE(std::isnan(Eval("min(nan, 1)")));
+  EXPECT_TRUE(std::isnan(Eval("max(1, nan)")));
+  EXPECT_TRUE(std::isinf(Eval("log(0)")));
+}
+
+TEST(ExpressionFunctions, ErrorsNameTheFunction) {
+  EXPECT_EQ(std::string(ErrorOf("1 + sqr(2)").what()), "column 5: unknown function 'sqr'");
+  EXPECT_EQ(std::string(ErrorOf("sqrt(1, 2)").what()), "column 1: 'sqrt' takes 1 argument, got 2");
+  EXPECT_EQ(std::string(ErrorOf("atan2(1)").what()), "column 1: 'atan2' takes 2 arguments, got 1");
+  EXPECT_EQ(std::string(ErrorOf("max()").what()), "column 1: 'max' takes 2 arguments, got 0");
+  EXPECT_EQ(std::string(ErrorOf("min(1 2)").what()),
+            "column 7: expected ',' or ')' in the arguments of 'min', found '2'");
+  EXPECT_EQ(std::string(ErrorOf("abs(1").what()),
+            "column 6: expected ',' or ')' in the arguments of 'abs', found end of expression");
+  EXPECT_EQ(ErrorOf("1, 2").column(), 2u);  // a comma outside a call
+  EXPECT_EQ(ErrorOf("sqrt(,)").column(), 6u);
+}
+
+TEST(ExpressionFunctions, DeepNestedCallsAreRejectedNotCrashed) {
+  std::string text;
+  for (int i = 0; i < 200; ++i) text += "abs(";
+  text += "1";
+  for (int i = 0; i < 200; ++i) text += ")";
+  EXPECT_THROW(Expression::Parse(text, Resolver()), ParseError);
+}
+
 }  // namespace
 }  // namespace edl::sm

@@ -11,7 +11,8 @@
 //   additive    = term , { ( "+" | "-" ) , term } ;       (* left-assoc *)
 //   term        = unary , { ( "*" | "/" ) , unary } ;     (* left-assoc *)
 //   unary       = "-" , unary | primary ;
-//   primary     = number | "true" | "false" | name | "(" , expression , ")" ;
+//   primary     = number | "true" | "false" | call | name | "(" , expression , ")" ;
+//   call        = ident , "(" , [ expression , { "," , expression } ] , ")" ;
 //   number      = digits , [ "." , [ digits ] ] , [ exponent ]
 //               | "." , digits , [ exponent ] ;
 //   exponent    = ( "e" | "E" ) , [ "+" | "-" ] , digits ;
@@ -29,6 +30,13 @@
 // 1; comparisons follow IEEE (any comparison with NaN is false, except !=).
 // Arithmetic follows IEEE (1/0 = inf, 0/0 = NaN). Evaluation never throws and
 // has no side effects, so both operands of and/or are always evaluated.
+//
+// Functions (call): abs sqrt exp log log10 sin cos tan asin acos atan floor
+// deg2rad rad2deg of one argument (radians for the trigonometric ones), and
+// atan2(y, x) hypot(x, y) pow(x, y) min(a, b) max(a, b) of two; C's <cmath>
+// semantics (sqrt(-1) and log(-1) are NaN; min/max of a NaN is NaN). An
+// unknown function or a wrong number of arguments is a ParseError. An ident
+// followed by "(" is a call, never a variable name.
 //
 // Names are resolved to integer slots once, at parse time, through a
 // VariableResolver; evaluation reads vars[slot] and does no string lookup.
@@ -86,12 +94,18 @@ class Expression {
 
   enum class Op : std::uint8_t {
     kConst, kVar, kNeg, kNot, kMul, kDiv, kAdd, kSub,
-    kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr
+    kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr, kCall1, kCall2
   };
+  enum class Function : std::uint8_t {
+    kAbs, kSqrt, kExp, kLog, kLog10, kSin, kCos, kTan, kAsin, kAcos, kAtan, kDeg2Rad, kRad2Deg, kFloor,
+    kAtan2, kHypot, kPow, kMin, kMax
+  };
+  static std::optional<Function> FindFunction(std::string_view name);
+  static std::size_t Arity(Function fn);
   struct Instr {
     Op op;
     double value;      // kConst
-    std::size_t slot;  // kVar
+    std::size_t slot;  // kVar; kCall1/kCall2: the Function
   };
 
  private:
