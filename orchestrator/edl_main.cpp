@@ -590,7 +590,7 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "check a scenario without running it");
   validate->add_option("scenario", vscenario, "scenario YAML file")->required();
   validate->add_option("--set", voverrides, "override a scenario value: key.path=value (repeatable)");
-  std::string bcampaign, bout, bresume, bstatus, bcheck;
+  std::string bcampaign, bout, bresume, bstatus, bcheck, btask;
   int bslots = -1;
   auto* batch = app.add_subcommand("batch", "run a campaign of cases (Monte Carlo, grid, list; docs/batch.md)");
   batch->add_option("campaign", bcampaign, "campaign YAML file");
@@ -598,6 +598,7 @@ int main(int argc, char** argv) {
   batch->add_option("--resume", bresume, "go on with the campaign in this folder");
   batch->add_option("--status", bstatus, "print the state of the campaign in this folder");
   batch->add_option("--check", bcheck, "check a campaign file and print its cases, running none");
+  batch->add_option("--slurm-task", btask, "(internal) run the cases of one Slurm array task");
   batch->add_option("--slots", bslots, "cases at a time on this host (overrides resources.local.slots)")
       ->check(CLI::Range(0, 4096));
   std::string rdir, routput;
@@ -614,6 +615,7 @@ int main(int argc, char** argv) {
   }
   if (*run) return RunScenario(ra);
   if (*batch) {
+    if (!btask.empty()) return edl::batch::RunSlurmTask(btask);
     const int modes = !bcampaign.empty() + !bresume.empty() + !bstatus.empty() + !bcheck.empty();
     if (modes != 1 || (!bcampaign.empty() && bout.empty()) || (bcampaign.empty() && !bout.empty())) {
       std::cerr << "edl batch: give CAMPAIGN.yaml --out DIR, or --resume DIR, or --status DIR, or --check CAMPAIGN.yaml\n";

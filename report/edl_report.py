@@ -144,7 +144,7 @@ def fraction_inside(x, y, cov, k):
 
 
 class Case:
-    __slots__ = ("idx", "seed", "params", "grid", "status", "error", "run_status", "outputs")
+    __slots__ = ("idx", "seed", "params", "grid", "status", "error", "run_status", "outputs", "run_dir")
 
     def value(self, name):
         """The output's value if the case is done and it is a finite number, else None."""
@@ -216,14 +216,17 @@ def load_campaign(folder):
                     for k, kind, spec in conn.execute("SELECT key, kind, spec_json FROM inputs ORDER BY idx")]
         c.outputs = [n for (n,) in conn.execute("SELECT name FROM outputs ORDER BY idx")]
         c.cases = []
-        for r in conn.execute("SELECT idx, seed, params_json, grid_json, status, error, run_status, outputs_json "
-                              "FROM cases ORDER BY idx"):
+        cols = [row[1] for row in conn.execute("PRAGMA table_info(cases)")]
+        run_dir = "run_dir" if "run_dir" in cols else "NULL"
+        for r in conn.execute("SELECT idx, seed, params_json, grid_json, status, error, run_status, outputs_json, "
+                              f"{run_dir} FROM cases ORDER BY idx"):
             k = Case()
             k.idx, k.seed = r[0], r[1]
             k.params = _json(r[2], f"case {r[0]} params_json") or {}
             k.grid = _json(r[3], f"case {r[0]} grid_json")
             k.status, k.error, k.run_status = r[4], r[5], r[6]
             k.outputs = _json(r[7], f"case {r[0]} outputs_json")
+            k.run_dir = r[8]  # the folder of the case's last attempt (edl run --out)
             c.cases.append(k)
         conn.execute("COMMIT")
     finally:
@@ -293,9 +296,10 @@ def case_scenario(c):
     case's, else the campaign's base scenario with the first case's seed."""
     ordered = [k for k in c.cases if k.status == "done"] + [k for k in c.cases if k.status != "done"]
     for k in ordered:
-        p = os.path.join(c.folder, "cases", f"{k.idx:06d}", "scenario.yaml")
-        if os.path.isfile(p):
-            return p, k.seed, k.idx
+        for d in ([k.run_dir] if getattr(k, "run_dir", None) else []) + [os.path.join(c.folder, "cases", f"{k.idx:06d}")]:
+            p = os.path.join(d, "scenario.yaml")
+            if os.path.isfile(p):
+                return p, k.seed, k.idx
     if c.scenario_path and os.path.isfile(c.scenario_path):
         return c.scenario_path, (c.cases[0].seed if c.cases else c.seed), None
     return None, None, None

@@ -63,6 +63,10 @@ endforeach()
 # Across three hosts (network namespaces; root), one lost mid-campaign.
 add_test(NAME batch_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_netns.sh)
 set_tests_properties(batch_netns PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
+# On Slurm: a private single-node cluster started by the test (root), a
+# 20-case campaign as a job array; kill -9 of the launcher and --resume.
+add_test(NAME batch_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_slurm.sh)
+set_tests_properties(batch_slurm PROPERTIES ENVIRONMENT "${EDL_TEST_ENV}" LABELS integration RUN_SERIAL TRUE TIMEOUT ${EDL_T300})
 # The libFuzzer targets (fuzz/): built with clang in their own folder, each run
 # for 25 s from its seed corpus (about 2 minutes of fuzzing; the first build
 # from a clean clone takes longer, hence the timeout). Not in the fuzz build itself.

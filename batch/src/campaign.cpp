@@ -116,6 +116,14 @@ std::string KeyOf(const Node& entry) {
   return key;
 }
 
+// x rounded to 15 significant digits: a range's points as a person writes
+// them (338.17, not 338.16999999999996 from 338.07 + 2 * 0.05).
+double Tidy(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", x);
+  return std::strtod(buf, nullptr);
+}
+
 std::vector<Value> GridValues(const Node& e) {
   const bool has_values = e.Has("values");
   const bool has_range = e.Has("from") || e.Has("to") || e.Has("count") || e.Has("step");
@@ -137,7 +145,7 @@ std::vector<Value> GridValues(const Node& e) {
     }
     for (std::int64_t i = 0; i < n; ++i) {
       // Endpoints exact; interior points from + i (to - from) / (n - 1).
-      out.push_back(i == n - 1 ? to : from + static_cast<double>(i) * (to - from) / static_cast<double>(n - 1));
+      out.push_back(i == n - 1 ? to : Tidy(from + static_cast<double>(i) * (to - from) / static_cast<double>(n - 1)));
     }
     return out;
   }
@@ -146,7 +154,7 @@ std::vector<Value> GridValues(const Node& e) {
   if (span < -1e-9) e.FailKey("step", "from " + FormatNumber(from) + " to " + FormatNumber(to) + " with a positive step is empty; swap from and to");
   const auto n = static_cast<std::int64_t>(std::floor(span + 1e-9)) + 1;
   if (n > 100000) e.FailKey("step", "makes " + std::to_string(n) + " values (at most 100000)");
-  for (std::int64_t i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
+  for (std::int64_t i = 0; i < n; ++i) out.push_back(Tidy(from + static_cast<double>(i) * step));
   return out;
 }
 

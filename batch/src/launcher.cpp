@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <sys/file.h>
 #include <sys/prctl.h>
@@ -138,6 +139,75 @@ bool Probe(const std::vector<std::string>& prefix, double timeout_s, std::string
   }
 }
 
+// Runs args, its stdout into out (stderr too), for at most timeout_s;
+// returns the wait status (or -1 if it could not start or was killed for
+// the time).
+int Capture(const std::vector<std::string>& args, std::string& out, double timeout_s) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return -1;
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return -1;
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::execvp(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  out.clear();
+  const auto t0 = Clock::now();
+  int st = 0;
+  bool ended = false;
+  while (!ended) {
+    char buf[4096];
+    ssize_t n;
+    while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    if (::waitpid(pid, &st, WNOHANG) == pid) {
+      ended = true;
+      while ((n = ::read(fds[0], buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+      break;
+    }
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &st, 0);
+      ::close(fds[0]);
+      out += "\n(no answer within " + FormatNumber(timeout_s) + " s)";
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::close(fds[0]);
+  return st;
+}
+
+std::string Trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+// Writes text to path through a temporary file and a rename.
+bool WriteAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  return !ec;
+}
+
 struct Running {
   std::size_t index;
   int attempt;
@@ -163,6 +233,7 @@ class Batch {
 
   int Run() {
     for (const Host& h : c_.hosts) hosts_.push_back({h});
+    if (c_.slurm) hosts_.push_back({Host{"slurm", 0, {}, ""}});  // the pseudo-host of Slurm's attempts
     for (const auto& [name, reason] : ledger_.LostHosts()) {
       // A host lost in an earlier run of this campaign gets another chance
       // if it answers now.
@@ -192,12 +263,31 @@ class Batch {
     for (const auto& h : hosts_) std::cout << (h.lost ? " [lost " : " [") << h.host.name << " x" << h.host.slots << "]";
     std::cout << ", results in " << o_.out_dir << std::endl;
     Clock::time_point last_line = Clock::now();
-    while (!queue_.empty() || !running_.empty()) {
+    if (c_.slurm) AdoptSlurmAttempts();
+    while (!queue_.empty() || !running_.empty() || !slurm_running_.empty()) {
       if (g_stop && !stopping_) {
         stopping_ = true;
+        if (c_.slurm) {
+          std::cerr << "\nedl batch: interrupted; the Slurm jobs go on (edl batch --resume " << o_.out_dir
+                    << " picks up their results, scancel ends them)\n";
+          break;
+        }
         std::cerr << "\nedl batch: interrupted; ending the " << running_.size()
                   << " running cases (they will run again on --resume)\n";
         for (auto& [pid, r] : running_) ::kill(-pid, SIGTERM);
+      }
+      if (c_.slurm) {
+        if (!stopping_ && !queue_.empty()) SubmitSlurm();
+        PollSlurm();
+        if (slurm_running_.empty() && (queue_.empty() || stopping_)) break;
+        if (slurm_failed_) break;
+        const auto now = Clock::now();
+        if (std::chrono::duration<double>(now - last_line).count() >= (o_.tty ? 0.2 : o_.progress_period_s)) {
+          Progress(o_.tty);
+          last_line = now;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        continue;
       }
       if (!stopping_) Fill();
       if (queue_.empty() && running_.empty()) break;
@@ -248,6 +338,223 @@ class Batch {
     return n;
   }
 
+  // ------------------------------------------------------------ Slurm
+  // Cases go to Slurm as job arrays: each array task runs `edl batch
+  // --slurm-task FILE` over its cases_per_task cases, one after the other,
+  // and leaves an exit file beside each attempt folder; the launcher reads
+  // the case folders back (a shared filesystem) and the task states from
+  // squeue (there is no sacct without slurmdbd).
+  struct SlurmRun {
+    Running r;
+    std::string job;
+    int task{0};
+    std::string exit_file;
+    std::optional<Clock::time_point> task_gone_at;
+  };
+
+  static std::string SlurmHost(const std::string& job, int task) {
+    return "slurm job " + job + " task " + std::to_string(task);
+  }
+
+  // A --resume: attempts a killed launcher left running on Slurm are still
+  // Slurm's; they are followed again, not run a second time.
+  void AdoptSlurmAttempts() {
+    for (const auto& a : adopt_) {
+      std::istringstream in(a.host);
+      std::string w1, w2, job, w4;
+      int task = -1;
+      in >> w1 >> w2 >> job >> w4 >> task;
+      if (w1 != "slurm" || task < 0) continue;
+      SlurmRun sr;
+      sr.r = Running{a.index, a.attempt, 0, a.run_dir, a.run_dir + ".log", Clock::now(), false, {}, {}};
+      sr.job = job;
+      sr.task = task;
+      sr.exit_file = a.run_dir + ".exit";
+      rows_[a.index].status = CaseStatus::kRunning;
+      rows_[a.index].attempt_rows = std::max(rows_[a.index].attempt_rows, a.attempt);
+      queue_.erase(std::remove(queue_.begin(), queue_.end(), a.index), queue_.end());
+      slurm_running_[a.index] = sr;
+    }
+  }
+
+  void SubmitSlurm() {
+    const SlurmResources& sr = *c_.slurm;
+    const fs::path sub = fs::path(o_.out_dir) / "slurm" / ("submission-" + std::to_string(++submissions_));
+    fs::create_directories(sub);
+    std::vector<std::vector<std::size_t>> tasks;
+    while (!queue_.empty()) {
+      if (tasks.empty() || tasks.back().size() >= static_cast<std::size_t>(sr.cases_per_task)) tasks.emplace_back();
+      tasks.back().push_back(queue_.front());
+      queue_.pop_front();
+    }
+    struct Planned {
+      std::size_t index;
+      int attempt;
+      std::string run_dir;
+      int task;
+    };
+    std::vector<Planned> planned;
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      nlohmann::json list = nlohmann::json::array();
+      for (std::size_t index : tasks[t]) {
+        CaseRow& row = rows_[index];
+        const int attempt = row.attempt_rows + 1;
+        const fs::path case_dir = fs::absolute(fs::path(o_.out_dir)) / "cases" / CaseDirName(index);
+        fs::create_directories(case_dir);
+        const fs::path run_dir = case_dir / ("attempt-" + std::to_string(attempt));
+        std::error_code ec;
+        fs::remove_all(run_dir, ec);
+        fs::remove(run_dir.string() + ".exit", ec);
+        list.push_back({{"case", index}, {"args", CaseArgs(index, run_dir)}, {"log", run_dir.string() + ".log"},
+                        {"exit_file", run_dir.string() + ".exit"}, {"timeout_s", c_.timeout_s}});
+        planned.push_back({index, attempt, run_dir.string(), static_cast<int>(t)});
+      }
+      if (!WriteAtomically(sub / ("task-" + std::to_string(t) + ".json"), list.dump(1))) {
+        throw std::runtime_error("cannot write " + (sub / ("task-" + std::to_string(t) + ".json")).string());
+      }
+    }
+    const fs::path script = sub / "job.sh";
+    WriteAtomically(script, "#!/bin/sh\n# edl batch: one array task runs its cases (task-N.json), one after the other.\nexec '" +
+                                o_.edl_exe + "' batch --slurm-task '" + fs::absolute(sub).string() +
+                                "/task-'\"$SLURM_ARRAY_TASK_ID\"'.json'\n");
+    fs::permissions(script, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read);
+    std::vector<std::string> args = {"sbatch", "--parsable", "--no-requeue", "--job-name", "edl-" + c_.name,
+                                     "--output", fs::absolute(sub).string() + "/slurm-%A_%a.out",
+                                     "--array", "0-" + std::to_string(tasks.size() - 1) +
+                                                    (sr.max_parallel > 0 ? "%" + std::to_string(sr.max_parallel) : "")};
+    if (!sr.partition.empty()) args.insert(args.end(), {"--partition", sr.partition});
+    if (!sr.time_limit.empty()) args.insert(args.end(), {"--time", sr.time_limit});
+    for (const auto& o : sr.sbatch_options) args.push_back(o);
+    args.push_back(script.string());
+    std::string out;
+    const int st = Capture(args, out, 60);
+    std::string job = Trimmed(out);
+    if (const auto semi = job.find(';'); semi != std::string::npos) job = job.substr(0, semi);  // "id;cluster"
+    const bool ok = st >= 0 && WIFEXITED(st) && WEXITSTATUS(st) == 0 && !job.empty() &&
+                    job.find_first_not_of("0123456789") == std::string::npos;
+    if (!ok) {
+      std::cerr << "edl batch: sbatch failed (" << (st < 0 ? std::string("did not run") : Describe(st)) << "): "
+                << Trimmed(out) << "\n";
+      for (auto it = planned.rbegin(); it != planned.rend(); ++it) queue_.push_front(it->index);
+      slurm_failed_ = true;
+      return;
+    }
+    std::cout << (o_.tty ? "\n" : "") << "edl batch: submitted " << planned.size() << " cases as Slurm job array " << job
+              << " (" << tasks.size() << " tasks of up to " << sr.cases_per_task << " cases)" << std::endl;
+    for (const Planned& p : planned) {
+      ledger_.StartAttempt(p.index, p.attempt, SlurmHost(job, p.task), 0, p.run_dir);
+      rows_[p.index].status = CaseStatus::kRunning;
+      rows_[p.index].attempt_rows = p.attempt;
+      rows_[p.index].host = "slurm";
+      SlurmRun r;
+      r.r = Running{p.index, p.attempt, 0, p.run_dir, p.run_dir + ".log", Clock::now(), false, {}, {}};
+      r.job = job;
+      r.task = p.task;
+      r.exit_file = p.run_dir + ".exit";
+      slurm_running_[p.index] = r;
+    }
+  }
+
+  // Array task states of a job from squeue (-t all: finished ones too, for
+  // MinJobAge); pending tasks may come as a range "2-5%2". A job squeue no
+  // longer knows ("Invalid job id") has no states.
+  std::map<int, std::string> TaskStates(const std::string& job) {
+    std::map<int, std::string> out;
+    std::string text;
+    const int st = Capture({"squeue", "-h", "-t", "all", "--jobs=" + job, "-o", "%K %T"}, text, 30);
+    if (st < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) return out;
+    std::istringstream in(text);
+    std::string ids, state;
+    while (in >> ids >> state) {
+      const std::string range = ids.substr(0, ids.find('%'));
+      const auto dash = range.find('-');
+      try {
+        if (dash == std::string::npos) {
+          out[std::stoi(range)] = state;
+        } else {
+          for (int i = std::stoi(range.substr(0, dash)); i <= std::stoi(range.substr(dash + 1)); ++i) out[i] = state;
+        }
+      } catch (const std::exception&) {
+      }
+    }
+    return out;
+  }
+
+  void PollSlurm() {
+    // Cases whose exit file is there: ended.
+    std::vector<std::size_t> ended;
+    for (auto& [index, sr] : slurm_running_) {
+      std::ifstream in(sr.exit_file);
+      if (!in) continue;
+      try {
+        const auto j = nlohmann::json::parse(in);
+        Running r = sr.r;
+        if (j.value("timed_out", false)) {
+          r.termed = true;
+          r.timeout_reason = "timed out after " + FormatNumber(c_.timeout_s) + " s (execution.timeout_s); the Slurm task ended it";
+        }
+        ended.push_back(index);
+        Finish(r, j.value("wait_status", 0));
+      } catch (const std::exception&) {
+        // Being written: next poll.
+      }
+    }
+    for (std::size_t i : ended) slurm_running_.erase(i);
+    // Tasks that ended (or that Slurm no longer knows) without a case's
+    // exit file: that case did not run to its end.
+    std::set<std::string> jobs;
+    for (const auto& [i, sr] : slurm_running_) jobs.insert(sr.job);
+    const auto now = Clock::now();
+    std::vector<std::size_t> lost;
+    for (const std::string& job : jobs) {
+      const auto states = TaskStates(job);
+      for (auto& [index, sr] : slurm_running_) {
+        if (sr.job != job) continue;
+        const auto s = states.find(sr.task);
+        const bool active = s != states.end() && (s->second == "PENDING" || s->second == "RUNNING" ||
+                                                  s->second == "CONFIGURING" || s->second == "COMPLETING" ||
+                                                  s->second == "SUSPENDED" || s->second == "REQUEUED");
+        if (active) {
+          sr.task_gone_at.reset();
+          continue;
+        }
+        // A grace for the exit file of a task that just completed.
+        if (!sr.task_gone_at) sr.task_gone_at = now;
+        if (now - *sr.task_gone_at < std::chrono::seconds(3)) continue;
+        Running r = sr.r;
+        r.timeout_reason.clear();
+        slurm_task_state_[index] = s == states.end() ? "unknown to squeue" : s->second;
+        lost.push_back(index);
+      }
+    }
+    for (std::size_t index : lost) {
+      SlurmRun sr = slurm_running_[index];
+      slurm_running_.erase(index);
+      // Finish with a synthetic status: not exited, not signalled.
+      slurm_reason_ = "Slurm task " + sr.job + "_" + std::to_string(sr.task) + " ended (" + slurm_task_state_[index] +
+                      ") before the case did";
+      Finish(sr.r, -1);
+      slurm_reason_.clear();
+    }
+  }
+
+  // The command line of a case (after any prefix).
+  std::vector<std::string> CaseArgs(std::size_t index, const fs::path& run_dir) const {
+    const Case cs = MakeCase(c_, index);
+    std::vector<std::string> args;
+    args.push_back(o_.edl_exe);
+    args.push_back("run");
+    args.push_back(c_.scenario);
+    args.push_back("--out");
+    args.push_back(fs::absolute(run_dir).string());
+    if (c_.single_process) args.push_back("--single-process");
+    for (const std::string& x : cs.Overrides(c_)) {
+      args.push_back("--set");
+      args.push_back(x);
+    }
+    return args;
+  }
+
   void Fill() {
     while (!queue_.empty()) {
       // The up host with the most free slots (ties: first listed).
@@ -277,18 +584,8 @@ class Batch {
     const fs::path log = case_dir / ("attempt-" + std::to_string(attempt) + ".log");
     std::error_code ec;
     fs::remove_all(run_dir, ec);  // an attempt folder a killed `edl batch` began but never recorded
-    const Case cs = MakeCase(c_, index);
     std::vector<std::string> args = hosts_[h].host.prefix;
-    args.push_back(o_.edl_exe);
-    args.push_back("run");
-    args.push_back(c_.scenario);
-    args.push_back("--out");
-    args.push_back(fs::absolute(run_dir).string());
-    if (c_.single_process) args.push_back("--single-process");
-    for (const std::string& s : cs.Overrides(c_)) {
-      args.push_back("--set");
-      args.push_back(s);
-    }
+    for (auto& a : CaseArgs(index, run_dir)) args.push_back(std::move(a));
     const pid_t pid = Start(args, log.string());
     ledger_.StartAttempt(index, attempt, hosts_[h].host.name, pid, run_dir.string());
     row.status = CaseStatus::kRunning;
@@ -334,7 +631,7 @@ class Batch {
     CaseRow& row = rows_[r.index];
     AttemptEnd e;
     e.wall_s = std::chrono::duration<double>(Clock::now() - r.start).count();
-    if (WIFEXITED(st)) e.exit_code = WEXITSTATUS(st);
+    if (st >= 0 && WIFEXITED(st)) e.exit_code = WEXITSTATUS(st);
     const fs::path summary = fs::path(r.run_dir) / "summary.json";
     bool have_summary = false;
     std::string run_error;
@@ -351,7 +648,7 @@ class Batch {
       }
     }
     HostState& host = hosts_[r.host];
-    if (WIFEXITED(st) && WEXITSTATUS(st) == 0 && e.run_status == "ok" && !r.termed) {
+    if (st >= 0 && WIFEXITED(st) && WEXITSTATUS(st) == 0 && e.run_status == "ok" && !r.termed) {
       try {
         const Extracted x = ExtractOutputs(r.run_dir, c_.outputs);
         nlohmann::json out = nlohmann::json::object();
@@ -379,6 +676,10 @@ class Batch {
         e.error = r.timeout_reason;
       } else if (have_summary && e.run_status != "ok") {
         e.error = "the run ended in error: " + run_error;
+      } else if (!slurm_reason_.empty()) {
+        e.error = slurm_reason_;
+        const std::string last = LastLine(r.log);
+        if (!last.empty()) e.error += ": " + last;
       } else {
         e.error = "edl run " + Describe(st);
         const std::string last = LastLine(r.log);
@@ -445,7 +746,7 @@ class Batch {
     } else {
       s << "edl batch: ";
     }
-    s << done << "/" << c_.cases << " done, " << running_.size() << " running, " << failed << " failed, ";
+    s << done << "/" << c_.cases << " done, " << running_.size() + slurm_running_.size() << " running, " << failed << " failed, ";
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.2f cases/s", rate);
     s << buf;
@@ -517,6 +818,14 @@ class Batch {
   Clock::time_point t0_;
   std::size_t done_at_start_{0};
   bool stopping_{false};
+  std::map<std::size_t, SlurmRun> slurm_running_;
+  std::map<std::size_t, std::string> slurm_task_state_;
+  std::string slurm_reason_;
+  int submissions_{0};
+  bool slurm_failed_{false};
+
+ public:
+  std::vector<Ledger::Running> adopt_;  // Slurm attempts a killed launcher left running (resume)
 };
 
 // The campaign folder is one `edl batch`'s at a time.
@@ -536,6 +845,7 @@ int RunBatch(const BatchOptions& o) {
   std::optional<Ledger> ledger;
   Campaign c;
   int lock = -1;
+  std::vector<Ledger::Running> adopt;
   try {
     if (o.resume) {
       if (!fs::exists(dir / "ledger.sqlite")) {
@@ -552,6 +862,10 @@ int RunBatch(const BatchOptions& o) {
       // Attempts a killed `edl batch` left running: their processes died
       // with it (PR_SET_PDEATHSIG); the attempt is lost, the case pending.
       for (const auto& r : ledger->RunningAttempts()) {
+        if (c.slurm && r.host.rfind("slurm job ", 0) == 0) {
+          adopt.push_back(r);  // still Slurm's: followed again
+          continue;
+        }
         AttemptEnd e;
         e.status = "lost";
         e.counts = false;
@@ -590,7 +904,7 @@ int RunBatch(const BatchOptions& o) {
     std::cerr << "edl batch: " << e.what() << "\n";
     return 2;
   }
-  if (o.local_slots) {
+  if (o.local_slots && !c.slurm) {
     bool found = false;
     for (Host& h : c.hosts) {
       if (h.name == "local") {
@@ -601,15 +915,12 @@ int RunBatch(const BatchOptions& o) {
     if (!found && *o.local_slots > 0) c.hosts.insert(c.hosts.begin(), Host{"local", *o.local_slots, {}, ""});
     c.hosts.erase(std::remove_if(c.hosts.begin(), c.hosts.end(), [](const Host& h) { return h.slots <= 0; }), c.hosts.end());
   }
-  if (c.slurm) {
-    std::cerr << "edl batch: resources.slurm is not built yet (issue 12); use local: or hosts:\n";
-    return 2;
-  }
   std::signal(SIGINT, OnStop);
   std::signal(SIGTERM, OnStop);
   std::signal(SIGPIPE, SIG_IGN);
   try {
     Batch b(std::move(c), o, *ledger);
+    b.adopt_ = std::move(adopt);
     const int rc = b.Run();
     ::close(lock);
     return rc;
@@ -617,6 +928,58 @@ int RunBatch(const BatchOptions& o) {
     std::cerr << "edl batch: " << e.what() << "\n";
     return 1;
   }
+}
+
+int RunSlurmTask(const std::string& task_file) {
+  nlohmann::json list;
+  try {
+    std::ifstream in(task_file);
+    if (!in) {
+      std::cerr << "edl batch --slurm-task: cannot read " << task_file << "\n";
+      return 2;
+    }
+    list = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    std::cerr << "edl batch --slurm-task: " << task_file << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::signal(SIGTERM, OnStop);  // scancel: end the running case, record it
+  for (const auto& c : list) {
+    const auto args = c.at("args").get<std::vector<std::string>>();
+    const std::string log = c.at("log").get<std::string>();
+    const std::string exit_file = c.at("exit_file").get<std::string>();
+    const double timeout_s = c.at("timeout_s").get<double>();
+    if (g_stop) break;
+    pid_t pid;
+    try {
+      pid = Start(args, log);
+    } catch (const std::exception& e) {
+      std::cerr << "edl batch --slurm-task: " << e.what() << "\n";
+      return 1;
+    }
+    const auto t0 = Clock::now();
+    bool timed_out = false;
+    std::optional<Clock::time_point> termed;
+    int st = 0;
+    while (::waitpid(pid, &st, WNOHANG) != pid) {
+      const auto now = Clock::now();
+      if (!termed && (g_stop || std::chrono::duration<double>(now - t0).count() > timeout_s)) {
+        timed_out = !g_stop;
+        termed = now;
+        ::kill(-pid, SIGTERM);
+      } else if (termed && now - *termed > std::chrono::seconds(5)) {
+        ::kill(-pid, SIGKILL);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ::kill(-pid, SIGKILL);
+    if (g_stop && !timed_out) break;  // cancelled: no exit file, the launcher sees the task end
+    if (!WriteAtomically(exit_file, nlohmann::json{{"wait_status", st}, {"timed_out", timed_out}}.dump() + "\n")) {
+      std::cerr << "edl batch --slurm-task: cannot write " << exit_file << "\n";
+      return 1;
+    }
+  }
+  return 0;
 }
 
 int CheckCampaign(const std::string& file, int local_cores) {

@@ -31,6 +31,11 @@ int RunBatch(const BatchOptions& o);
 // running any. 0, or 2 for a bad campaign.
 int CheckCampaign(const std::string& file, int local_cores);
 
+// `edl batch --slurm-task FILE`: one Slurm array task of a campaign: runs
+// the cases FILE lists one after the other (each with its timeout) and
+// writes each case's exit file. Started by the job script edl batch submits.
+int RunSlurmTask(const std::string& task_file);
+
 // `edl batch --status DIR`: counts, hosts, failures. 0, or 2 if no ledger.
 int PrintStatus(const std::string& dir);
 
