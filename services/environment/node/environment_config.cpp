@@ -7,6 +7,7 @@
 #include "edl/env/exponential_atmosphere.hpp"
 #include "edl/env/flight_condition.hpp"
 #include "edl/env/glenn_mars_atmosphere.hpp"
+#include "edl/env/scaled_atmosphere.hpp"
 #include "edl/env/us1976_atmosphere.hpp"
 #include "edl/env/wind_models.hpp"
 #include "edl/rng.hpp"
@@ -209,6 +210,9 @@ EnvironmentConfig ParseEnvironmentConfig(const config::Node& root, std::uint64_t
     const auto glenn = ParseGlenn(a->OptionalChild("glenn"));
     // Like the sub-maps, accepted with any model (only glenn+exponential uses it).
     const double width = a->Number("blend_width_m", 10000.0, config::kPositive);
+    // Density dispersion of whichever model is active (and of every model a
+    // switch can select); with `table` it multiplies table.density_factor.
+    cfg.density_factor = a->Number("density_factor", 1.0, config::kPositive);
     try {
       // Every model is built, so a state machine can switch to another at a
       // step boundary (CMD_SWITCH_MODEL, target "atmosphere", text = model).
@@ -218,6 +222,11 @@ EnvironmentConfig ParseEnvironmentConfig(const config::Node& root, std::uint64_t
       cfg.atmospheres["us1976"] = std::make_shared<US1976Atmosphere>();
       if (cfg.model_name == "table" || a->Has("table")) {
         cfg.atmospheres["table"] = ParseTableAtmosphere(a->Child("table"), cfg.solar_time, seed, table);
+      }
+      if (cfg.density_factor != 1.0) {  // 1: the models themselves, bit for bit
+        for (auto& entry : cfg.atmospheres) {
+          entry.second = std::make_shared<DensityScaledAtmosphere>(entry.second, cfg.density_factor);
+        }
       }
       cfg.atmosphere = cfg.atmospheres.at(cfg.model_name);
     } catch (const std::invalid_argument& e) {

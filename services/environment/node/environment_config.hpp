@@ -25,6 +25,10 @@ struct EnvironmentConfig {
   // Every model the section can build, by name, so a state machine can switch
   // to another at a step boundary (CMD_SWITCH_MODEL, target "atmosphere").
   std::map<std::string, std::shared_ptr<const AtmosphereModel>> atmospheres;
+  // `atmosphere.density_factor`: multiplies the density of every model above
+  // (DensityScaledAtmosphere; pressure and temperature kept). With the
+  // table model it multiplies on top of `atmosphere.table.density_factor`.
+  double density_factor{1.0};
   std::shared_ptr<const WindModel> wind;              // never null (NoWind)
   // The planet-fixed regions of the local (gridded) wind fields, reported at
   // start-up (log and <out>/wind_regions.csv) so terrain can be matched to them.

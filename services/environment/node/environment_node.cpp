@@ -62,6 +62,7 @@ void EnvironmentNode::Configure(const config::Node& scenario, std::uint64_t seed
   writer_ = MakeWriter<msg::AtmosphereSample, msg::AtmosphereSamplePubSubType>(topics::kAtmosphere, qos::kStepWriter,
                                                                                SubscriberCount(topics::kAtmosphere));
   log().info("atmosphere {}, wind {}", config_.model_name, config_.wind->Name());
+  if (config_.density_factor != 1.0) log().info("atmosphere density factor {:.9g}", config_.density_factor);
   // Report the regions of the local wind fields (terrain can be matched to them).
   if (!config_.wind_regions.empty()) {
     std::string csv = "centre_lat_deg,centre_lon_deg,half_east_m,half_north_m,alt_min_m,alt_max_m\n";

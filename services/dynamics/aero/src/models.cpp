@@ -208,4 +208,20 @@ AeroOutput SumAero::Evaluate(const FlowInput& in) const {
   return o;
 }
 
+// --- ScaledAero --------------------------------------------------------------
+ScaledAero::ScaledAero(std::unique_ptr<AeroModel> model, double scale) : model_(std::move(model)), scale_(scale) {
+  if (!model_) throw std::invalid_argument("scaled aero: model must not be null");
+  detail::RequirePositive("scaled aero", "scale", scale_);
+}
+AeroOutput ScaledAero::Evaluate(const FlowInput& in) const {
+  AeroOutput o = model_->Evaluate(in);
+  o.f_B *= scale_;
+  o.m_B *= scale_;
+  o.ca *= scale_;
+  o.cn *= scale_;
+  o.cm *= scale_;
+  o.cd *= scale_;
+  return o;
+}
+
 }  // namespace edl::aero

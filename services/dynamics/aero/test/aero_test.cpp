@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "edl/aero/aero.hpp"
 #include "edl/aero/models.hpp"
@@ -439,6 +442,93 @@ TEST(SumAero, AddsForcesAndMoments) {
   const AeroOutput o = s.Evaluate(Flow(Vec3(100, 0, 0)));
   EXPECT_NEAR(o.f_B.x(), -1.5 * 50.0, 1e-9);
   EXPECT_NEAR(o.m_B.z(), 0.5 * 50.0, 1e-9);  // (0,1,0) x (-25,0,0) = (0,0,25)
+}
+
+// --- ScaledAero (the `scale` dispersion) ---------------------------------------
+
+// Models with force and moment off the axis (MRP offset, incidence, rates).
+std::vector<std::unique_ptr<AeroModel>> ScaledAeroSubjects() {
+  std::vector<std::unique_ptr<AeroModel>> m;
+  LinearAxisymmetricConfig lin;
+  lin.ref = {Vec3(-0.19, 0.02, 0.0), Quat::Identity(), 5.526, 2.65};
+  lin.ca0 = 1.6;
+  lin.cn_alpha = -0.09;
+  lin.cm_alpha = -0.11;
+  lin.cmq = -0.10;
+  lin.cm0 = 0.01;
+  m.push_back(std::make_unique<LinearAxisymmetric>(lin));
+  SphereConeConfig cone;
+  cone.ref.mrp_B = Vec3(0.8, 0.0, 0.0);
+  cone.n_meridian = 8;
+  cone.n_azimuth = 8;
+  m.push_back(std::make_unique<SphereCone>(cone));
+  DampingDerivativesConfig damp;
+  damp.clp = -0.3;
+  damp.cmq = -0.5;
+  damp.cnr = -0.4;
+  damp.cd = 1.1;
+  m.push_back(std::make_unique<DampingDerivatives>(damp));
+  std::vector<std::unique_ptr<AeroModel>> parts;
+  parts.push_back(std::make_unique<LinearAxisymmetric>(lin));
+  ConstantDragConfig cd;
+  cd.cd = 0.7;
+  cd.ref.mrp_B = Vec3(-1.0, 0.3, 0.0);
+  parts.push_back(std::make_unique<ConstantDrag>(cd));
+  m.push_back(std::make_unique<SumAero>(std::move(parts)));
+  return m;
+}
+
+TEST(ScaledAero, ForceMomentAndCoefficientsAreScaleTimesTheModels) {
+  for (double scale : {0.9, 1.1, 2.5}) {
+    std::vector<std::unique_ptr<AeroModel>> wrapped = ScaledAeroSubjects();
+    const std::vector<std::unique_ptr<AeroModel>> plain = ScaledAeroSubjects();
+    for (std::size_t k = 0; k < plain.size(); ++k) {
+      const std::string name(plain[k]->Name());
+      const ScaledAero s(std::move(wrapped[k]), scale);
+      EXPECT_EQ(s.Name(), name);
+      EXPECT_EQ(s.scale(), scale);
+      EXPECT_TRUE(s.NeedsAtmosphere());
+      for (double mach : {0.6, 2.0, 10.0, 25.0}) {
+        for (double alpha_deg : {0.0, 4.0, 11.0, 30.0}) {
+          SCOPED_TRACE(name + " scale " + std::to_string(scale) + " M " + std::to_string(mach) + " alpha " +
+                       std::to_string(alpha_deg));
+          // Incidence partly in pitch, partly in yaw, with body rates.
+          const double al = alpha_deg * kDegToRad;
+          const Vec3 dir = Vec3(std::cos(al), 0.3 * std::sin(al), std::sin(al)).normalized();
+          FlowInput in = Flow(mach * 200.0 * dir);
+          in.w_B = Vec3(0.05, -0.02, 0.03);
+          const AeroOutput u = plain[k]->Evaluate(in);
+          const AeroOutput o = s.Evaluate(in);
+          ASSERT_GT(u.f_B.norm(), 0.0);
+          for (int i = 0; i < 3; ++i) {
+            EXPECT_EQ(o.f_B[i], scale * u.f_B[i]);
+            EXPECT_EQ(o.m_B[i], scale * u.m_B[i]);
+          }
+          EXPECT_EQ(o.ca, scale * u.ca);
+          EXPECT_EQ(o.cn, scale * u.cn);
+          EXPECT_EQ(o.cm, scale * u.cm);
+          EXPECT_EQ(o.cd, scale * u.cd);
+          // Flow scalars are the model's.
+          EXPECT_EQ(o.mach, u.mach);
+          EXPECT_EQ(o.qbar, u.qbar);
+          EXPECT_EQ(o.alpha_total, u.alpha_total);
+          EXPECT_TRUE(o.knudsen == u.knudsen || (std::isnan(o.knudsen) && std::isnan(u.knudsen)));
+        }
+      }
+    }
+  }
+}
+
+TEST(ScaledAeroOffNominal, RejectsNullAndBadScales) {
+  for (double scale : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      ScaledAero s(std::make_unique<ConstantDrag>(ConstantDragConfig{}), scale);
+      ADD_FAILURE() << "accepted scale " << scale;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("scale"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ScaledAero(nullptr, 1.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "dynamics_node.hpp"
@@ -128,6 +130,66 @@ TEST(DynamicsConfigPathfinder, ParsesThreeBodiesWithPublishedTotalMass) {
   EXPECT_NEAR(mass_sum, 585.3, 1e-9);
   EXPECT_EQ(cfg.thruster_groups.at("retro").size(), 3u);
   EXPECT_FALSE(cfg.bodies[0].initial->form == InitialState::Form::kGeodetic);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// `scale` on the Pathfinder aero map (a sum) and on its alternative: force
+// and moment scale times the unscaled at several Mach and incidences; the
+// heat shield's model and the parachute's cd untouched.
+TEST(DynamicsConfigPathfinder, AeroScaleOnTheModelAndItsAlternative) {
+  const std::string path = std::string(EDL_SOURCE_DIR) + "/scenarios/pathfinder.yaml";
+  const std::string text = ReadFile(path);
+  std::string scaled = Replace(text, "        model: sum\n", "        model: sum\n        scale: 1.15\n");
+  scaled = Replace(scaled, "            model: constant_cd\n            cd: 1.0\n",
+                   "            model: constant_cd\n            cd: 1.0\n            scale: 0.9\n");
+  const config::Document d0 = config::LoadFile(path);
+  // Same directory, so data/ resolves as for the file (LoadText has no !include; the
+  // dynamics does not read the state machine).
+  scaled = Replace(scaled, "statemachine: !include pathfinder_sequence.yaml", "");
+  const config::Document d1 = config::LoadText(scaled, std::string(EDL_SOURCE_DIR) + "/scenarios/scaled.yaml");
+  const DynamicsConfig c0 = ParseDynamicsConfig(config::RootOf(d0));
+  const DynamicsConfig c1 = ParseDynamicsConfig(config::RootOf(d1));
+  ASSERT_EQ(c1.bodies[0].aero.size(), 2u);
+  EXPECT_EQ(c1.bodies[0].aero[1].name, "backshell");
+  const double scales[] = {1.15, 0.9};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const aero::AeroModel& m0 = *c0.bodies[0].aero[k].model;
+    const aero::AeroModel& m1 = *c1.bodies[0].aero[k].model;
+    EXPECT_EQ(m1.Name(), m0.Name());
+    for (double mach : {0.8, 3.0, 12.0, 30.0}) {
+      for (double alpha_deg : {0.0, 3.0, 9.0, 20.0}) {
+        const double al = alpha_deg * kDegToRad;
+        aero::FlowInput in;
+        in.v_air_B = mach * 220.0 * Vec3(std::cos(al), 0.0, std::sin(al));
+        in.w_B = Vec3(0.2, 0.03, -0.01);
+        in.density = 3e-4;
+        in.speed_of_sound = 220.0;
+        in.temperature = 190.0;
+        in.gas_constant = 191.18;
+        in.gamma = 1.29;
+        const aero::AeroOutput o0 = m0.Evaluate(in), o1 = m1.Evaluate(in);
+        ASSERT_GT(o0.f_B.norm(), 0.0);
+        EXPECT_NEAR((o1.f_B - scales[k] * o0.f_B).norm(), 0.0, 1e-14 * o0.f_B.norm()) << k << " M " << mach;
+        EXPECT_NEAR((o1.m_B - scales[k] * o0.m_B).norm(), 0.0, 1e-14 * (o0.m_B.norm() + 1e-30)) << k << " M " << mach;
+        EXPECT_EQ(o1.mach, o0.mach);
+        EXPECT_EQ(o1.qbar, o0.qbar);
+      }
+    }
+  }
+  // The heat shield (no scale) and the parachute are as before.
+  aero::FlowInput in;
+  in.v_air_B = Vec3(500.0, 0.0, 0.0);
+  in.density = 1e-3;
+  in.speed_of_sound = 220.0;
+  EXPECT_EQ(c1.bodies[1].aero[0].model->Evaluate(in).f_B, c0.bodies[1].aero[0].model->Evaluate(in).f_B);
+  ASSERT_EQ(c1.bodies[0].parachutes.size(), 1u);
+  EXPECT_EQ(c1.bodies[0].parachutes[0].config.cd.Evaluate(1.0), c0.bodies[0].parachutes[0].config.cd.Evaluate(1.0));
 }
 
 TEST(DynamicsConfigPathfinder, EntryStateAndWindAttitude) {
@@ -424,6 +486,26 @@ TEST(DynamicsConfigOffNominal, ParachuteWithoutAtmosphere) {
   std::string t = Replace(kBase, "atmosphere:\n  model: exponential\n", "atmosphere:\n  model: none\n");
   t = Replace(t, "      aero:\n        model: constant_cd\n        cd: 1.0\n        reference: {area_m2: 1.0}\n", "");
   ExpectError(t, LineOf(t, "{name: chute"), "vehicle.bodies[0].parachutes[0]", "needs an atmosphere");
+}
+
+TEST(DynamicsConfigOffNominal, BadAeroScaleNamesTheKey) {
+  for (const std::string v : {"0", "-2", ".nan", ".inf", "heavy"}) {
+    SCOPED_TRACE(v);
+    const std::string t = Replace(kBase, "        cd: 1.0\n", "        cd: 1.0\n        scale: " + v + "\n");
+    ExpectError(t, LineOf(t, "scale: " + v), "vehicle.bodies[0].aero.scale", v == "heavy" ? "expected a number" : v);
+    const std::string alt = Replace(kBase, "      parachutes:\n",
+                                    "      aero_alternatives:\n        - name: other\n          aero: {model: constant_cd, cd: 2,"
+                                    " scale: " + v + "}\n      parachutes:\n");
+    ExpectError(alt, LineOf(alt, "scale: " + v), "vehicle.bodies[0].aero_alternatives[0].aero.scale",
+                v == "heavy" ? "expected a number" : v);
+  }
+  // A valid alternative with a scale parses; parachutes[] have no scale (their cd is theirs).
+  const std::string ok = Replace(kBase, "      parachutes:\n",
+                                 "      aero_alternatives:\n        - name: other\n          aero: {model: constant_cd, cd: 2,"
+                                 " scale: 1.5}\n      parachutes:\n");
+  EXPECT_EQ(Parse(ok).bodies[0].aero.size(), 2u);
+  const std::string chute = Replace(kBase, "{name: chute, cd: 0.5, diameter_m: 5}", "{name: chute, cd: 0.5, diameter_m: 5, scale: 2}");
+  ExpectError(chute, LineOf(chute, "scale: 2"), "vehicle.bodies[0].parachutes[0].scale", "unknown key");
 }
 
 TEST(DynamicsConfigOffNominal, UnknownIntegratorMethod) {

@@ -110,6 +110,59 @@ TEST(EnvironmentConfigOffNominal, LoadErrorsNameTheKey) {
             std::string::npos);
 }
 
+// atmosphere.density_factor: density times f for every model (and every
+// model a switch can select), pressure and temperature as without it.
+TEST(EnvironmentConfig, DensityFactorScalesTheDensityOfEveryModel) {
+  const std::string table = " table: {file: data/mars_climatology.csv},";
+  for (const char* m : {"exponential", "glenn", "glenn+exponential", "us1976", "table"}) {
+    SCOPED_TRACE(m);
+    const std::string head = std::string("atmosphere: {model: ") + m + "," + table;
+    const EnvironmentConfig base = Parse(head + " blend_width_m: 10000}");
+    const EnvironmentConfig disp = Parse(head + " density_factor: 1.25}");
+    EXPECT_EQ(base.density_factor, 1.0);
+    EXPECT_EQ(disp.density_factor, 1.25);
+    EXPECT_EQ(disp.atmosphere->Name(), m);
+    EXPECT_EQ(disp.atmospheres.size(), base.atmospheres.size());
+    for (const auto& [name, model] : disp.atmospheres) {
+      for (double alt : {0.0, 6000.0, 25000.0, 36000.0}) {
+        const AtmosphereQuery q{alt, 0.39, 5.9, 100.0};
+        const AtmosphereState a = base.atmospheres.at(name)->Evaluate(q);
+        const AtmosphereState b = model->Evaluate(q);
+        EXPECT_EQ(b.density, 1.25 * a.density) << name << " " << alt;
+        EXPECT_EQ(b.ddensity_dalt, 1.25 * a.ddensity_dalt) << name << " " << alt;
+        EXPECT_EQ(b.pressure, a.pressure) << name << " " << alt;
+        EXPECT_EQ(b.temperature, a.temperature) << name << " " << alt;
+        EXPECT_EQ(b.speed_of_sound, a.speed_of_sound) << name << " " << alt;
+      }
+    }
+    // Through the per-body sample the environment publishes.
+    const msg::BodyState s = Body(1, 10.0, 20.0, 12000.0, Vec3(0, 0, -100.0));
+    const msg::AtmosphereSample a = EvaluateSample(base, s, 0.0), b = EvaluateSample(disp, s, 0.0);
+    EXPECT_EQ(b.density(), 1.25 * a.density());
+    EXPECT_EQ(b.pressure(), a.pressure());
+    EXPECT_EQ(b.temperature(), a.temperature());
+    EXPECT_EQ(b.mach(), a.mach());
+    EXPECT_DOUBLE_EQ(b.qbar(), 1.25 * a.qbar());
+  }
+  // Composes with the table's own Mars-GRAM factor: a product on density.
+  const EnvironmentConfig t1 = Parse("atmosphere: {model: table, table: {file: data/mars_climatology.csv}}");
+  const EnvironmentConfig t2 = Parse(
+      "atmosphere: {model: table, density_factor: 1.5, table: {file: data/mars_climatology.csv, density_factor: 1.2}}");
+  for (double alt : {1000.0, 30000.0, 80000.0}) {
+    const AtmosphereQuery q{alt, 0.3, 1.0, 0.0};
+    const double rho = t1.atmosphere->Evaluate(q).density;
+    EXPECT_NEAR(t2.atmosphere->Evaluate(q).density, 1.8 * rho, 1e-14 * rho) << alt;
+  }
+}
+
+TEST(EnvironmentConfigOffNominal, BadDensityFactorNamesTheKey) {
+  for (const char* v : {"0", "-0.5", ".nan", ".inf", "heavy", "[1]"}) {
+    const std::string e = ExpectError(std::string("atmosphere: {model: us1976, density_factor: ") + v + "}");
+    EXPECT_NE(e.find("inline.yaml:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("atmosphere.density_factor"), std::string::npos) << e;
+  }
+}
+
 TEST(EnvironmentConfigOffNominal, AerodynamicsWithoutAtmosphereIsALoadError) {
   const std::string e = ExpectError("vehicle: {bodies: [{name: capsule, cd_table: data/pathfinder_cd.csv}]}");
   EXPECT_NE(e.find("capsule"), std::string::npos) << e;

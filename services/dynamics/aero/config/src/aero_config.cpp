@@ -172,9 +172,13 @@ AeroReference ParseAeroReference(const config::Node& parent) {
 std::unique_ptr<AeroModel> ParseAeroModel(const config::Node& aero_node) {
   const std::string model = aero_node.OneOf(
       "model", {"constant_cd", "mach_table", "linear", "table", "sphere_cone", "parachute", "damping", "sum"});
+  // Coefficient multiplier of this model (a sum's scales all its parts, on
+  // top of each part's own); 1 builds the model unwrapped.
+  const double scale = aero_node.Number("scale", 1.0, config::kPositive);
   std::unique_ptr<AeroModel> m;
   try {
     m = Build(aero_node, model);
+    if (scale != 1.0) m = std::make_unique<ScaledAero>(std::move(m), scale);
   } catch (const std::invalid_argument& e) {
     aero_node.Fail(e.what());
   }

@@ -254,4 +254,26 @@ class SumAero final : public AeroModel {
   std::vector<std::unique_ptr<AeroModel>> parts_;
 };
 
+// --- scaled model (aerodynamic dispersion) -----------------------------------
+// Every force and moment coefficient of the wrapped model times `scale`:
+// f_B, m_B, ca, cn, cm and cd multiplied (m_B = R M_A + mrp_B x f_B is
+// linear in the coefficients, so the moment about the reference point scales
+// alike); mach, qbar, knudsen and alpha_total are the model's. The
+// aerodynamic-coefficient multiplier of Monte Carlo EDL dispersions (the
+// scenario key `scale` of an aero map).
+class ScaledAero final : public AeroModel {
+ public:
+  // Throws std::invalid_argument if model is null or scale is not finite and > 0.
+  ScaledAero(std::unique_ptr<AeroModel> model, double scale);
+  AeroOutput Evaluate(const FlowInput& in) const override;
+  // The wrapped model's name and atmosphere need.
+  std::string_view Name() const override { return model_->Name(); }
+  bool NeedsAtmosphere() const override { return model_->NeedsAtmosphere(); }
+  const AeroModel& model() const { return *model_; }
+  double scale() const { return scale_; }
+ private:
+  std::unique_ptr<AeroModel> model_;
+  double scale_;
+};
+
 }  // namespace edl::aero

@@ -4,6 +4,7 @@
 //   aero:
 //     model: constant_cd | mach_table | linear | table | sphere_cone | parachute | damping | sum
 //     reference: {area_m2: .., length_m: .., mrp_m: [x, y, z], q_BR: [w, x, y, z]}   # optional
+//     scale: ..   # optional, > 0 (default 1): every force and moment coefficient times scale (ScaledAero)
 //     ... model keys ...
 //
 // Every key is validated; unknown keys are rejected (config::Node::Finish).
