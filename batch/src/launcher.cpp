@@ -742,7 +742,7 @@ class Batch {
     if (tty) {
       constexpr int kWidth = 30;
       const int filled = static_cast<int>(kWidth * static_cast<double>(done + failed) / static_cast<double>(std::max<std::size_t>(1, c_.cases)));
-      s << "\r[" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] ";
+      s << "\r\033[K[" << std::string(filled, '#') << std::string(kWidth - filled, '.') << "] ";
     } else {
       s << "edl batch: ";
     }
@@ -755,7 +755,6 @@ class Batch {
     for (const auto& h : hosts_) {
       s << " " << h.host.name << (h.lost ? " LOST" : "") << " " << h.running << "/" << h.host.slots;
     }
-    if (tty) s << "   ";
     std::cout << s.str();
     if (!tty) std::cout << "\n";
     std::cout.flush();
