@@ -690,7 +690,10 @@ class Batch {
     // A case that ended without a summary on a host reached through a
     // prefix: is the host still there? If not, the attempt is the host's
     // loss, not the case's: it does not count, and the case moves on.
-    if (!have_summary && !r.termed && !host.host.prefix.empty() && !host.lost && !stopping_) {
+    // (Killed by a signal counts as that too, summary or not: a run killed
+    // between writing its summary and exiting.)
+    const bool no_end = !have_summary || (st >= 0 && WIFSIGNALED(st));
+    if (no_end && !r.termed && !host.host.prefix.empty() && !host.lost && !stopping_) {
       std::string why;
       if (!Probe(host.host.prefix, 10, why)) MarkLost(r.host, "case " + std::to_string(r.index) + ": " + e.error + "; probe: " + why);
     }
