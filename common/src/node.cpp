@@ -298,26 +298,40 @@ msg::StepAck& ServiceNode::HostedStep(std::uint64_t k, const msg::Tick* tick, ms
   upstream_ack_ = msg::StepAck();
   if (upstream != nullptr) {
     upstream_ack_ = std::move(*upstream);
-    tick_.run_id(upstream_ack_.run_id());
-    tick_.step(k);
-    tick_.t_ns(upstream_ack_.t_ns());
-    tick_.dt_ns(upstream_ack_.dt_ns());
-    tick_.commands(upstream_ack_.commands_due());
+    TickFromUpstream(k);
     tick_ptr_ = &tick_;
   } else {
     EDL_CHECK(tick != nullptr);
     tick_ptr_ = tick;
   }
-  if (!running_reported_) {
-    PublishStatus(msg::STATE_RUNNING, k, "");
-    running_reported_ = true;
-  }
-  commands_now_.clear();
-  for (const auto& c : issued_before) {
-    if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
-  }
+  ReportRunningOnce(k);
+  TakeOurCommands(issued_before);
   if (ExecuteStep(k) == msg::ACK_ERROR) PublishStatus(msg::STATE_ERROR, k, ack_.reports().front().detail());
   return ack_;
+}
+
+// The tick of step k as the upstream's acknowledgement carries it (a
+// consumer runs on its upstream's ack, not on the orchestrator's tick).
+void ServiceNode::TickFromUpstream(std::uint64_t k) {
+  tick_.run_id(upstream_ack_.run_id());
+  tick_.step(k);
+  tick_.t_ns(upstream_ack_.t_ns());
+  tick_.dt_ns(upstream_ack_.dt_ns());
+  tick_.commands(upstream_ack_.commands_due());
+}
+
+void ServiceNode::ReportRunningOnce(std::uint64_t k) {
+  if (running_reported_) return;
+  PublishStatus(msg::STATE_RUNNING, k, "");
+  running_reported_ = true;
+}
+
+// The commands of this step addressed to this service, in issue order.
+void ServiceNode::TakeOurCommands(const std::vector<msg::Command>& issued) {
+  commands_now_.clear();
+  for (const auto& c : issued) {
+    if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
+  }
 }
 
 void ServiceNode::HostedEnd(bool ok, const std::string& detail) {
@@ -352,29 +366,20 @@ int ServiceNode::Run() {
         WaitFor([&] { return upstream_->CountAt(k) > 0; }, "the upstream acknowledgement");
         upstream_ack_ = upstream_->TakeFirst(k);
         upstream_->EraseBefore(k + 1);
-        tick_.run_id(upstream_ack_.run_id());
-        tick_.step(k);
-        tick_.t_ns(upstream_ack_.t_ns());
-        tick_.dt_ns(upstream_ack_.dt_ns());
-        tick_.commands(upstream_ack_.commands_due());
+        TickFromUpstream(k);
       } else {
         WaitFor([&] { return ticks_->CountAt(k) > 0; }, "the tick");
         tick_ = ticks_->TakeFirst(k);
         ticks_->EraseBefore(k + 1);
       }
       tick_ptr_ = &tick_;
-      if (!running_reported_) {
-        PublishStatus(msg::STATE_RUNNING, k, "");
-        running_reported_ = true;
-      }
+      ReportRunningOnce(k);
       commands_now_.clear();
       // A service that does not subscribe to commands (the wiring says so) is
       // never their target.
       if (tick_.commands() > 0 && command_inbox_) {
         WaitFor([&] { return k > 0 && command_inbox_->CountAt(k - 1) >= tick_.commands(); }, "the commands of this step");
-        for (const auto& c : *command_inbox_->At(k - 1)) {
-          if (c.target() == static_cast<std::uint8_t>(service_)) commands_now_.push_back(c);
-        }
+        TakeOurCommands(*command_inbox_->At(k - 1));
       }
       if (command_inbox_ && k > 0) command_inbox_->EraseBefore(k);
       const msg::AckStatus status = ExecuteStep(k);

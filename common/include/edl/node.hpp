@@ -183,6 +183,10 @@ class ServiceNode {
   // Ack(); returns the status of this service's report.
   msg::AckStatus ExecuteStep(std::uint64_t k);
   void ForwardUpstream(msg::StepAck& ack);
+  // Shared by Run() (over DDS) and HostedStep() (in process).
+  void TickFromUpstream(std::uint64_t k);
+  void ReportRunningOnce(std::uint64_t k);
+  void TakeOurCommands(const std::vector<msg::Command>& issued);
   void CallOnStop();
   void PublishStatus(msg::ServiceState state, std::uint64_t step, const std::string& detail);
   bool StopOrAbortSeen();
