@@ -117,7 +117,24 @@ PY
     n_runs=$(db "$WORK/cut" "SELECT count(*) FROM attempts WHERE case_idx IN ($(paste -sd, "$WORK/done_before.txt"))")
     [[ $n_runs == "$before" ]] || fail "finished cases have extra attempts after --resume"
     lost=$(db "$WORK/cut" "SELECT count(*) FROM attempts WHERE status='lost'")
-    pass "kill -9 after $before of 16 cases, --resume: identical results.csv, none run twice ($lost running attempts lost and rerun)"
+    # SIGINT (Ctrl-C): the running cases end, are recorded lost, exit 130; --resume completes it.
+    "$BIN/edl" batch "$WORK/mc.yaml" --out "$WORK/int" --slots 2 > "$WORK/int.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 1 600); do
+      n=$(db "$WORK/int" "SELECT count(*) FROM cases WHERE status='done'" 2>/dev/null || echo 0)
+      ((n >= 3)) && break
+      sleep 0.1
+    done
+    kill -INT "$pid"
+    rc=0
+    wait "$pid" || rc=$?
+    [[ $rc == 130 ]] || { cat "$WORK/int.txt"; fail "SIGINT: exit $rc, expected 130"; }
+    grep -q "interrupted" "$WORK/int.txt" || { cat "$WORK/int.txt"; fail "SIGINT: not said"; }
+    [[ $(db "$WORK/int" "SELECT count(*) FROM attempts WHERE status='running'") == 0 ]] || fail "SIGINT left attempts running in the ledger"
+    [[ $(db "$WORK/int" "SELECT count(*) FROM attempts WHERE status='lost' AND counts=0 AND error LIKE 'interrupted%'") -ge 1 ]] || { db "$WORK/int" "SELECT * FROM attempts"; fail "SIGINT: the interrupted attempts are not recorded lost"; }
+    "$BIN/edl" batch --resume "$WORK/int" > "$WORK/int2.txt" 2>&1 || { cat "$WORK/int2.txt"; fail "--resume after SIGINT failed"; }
+    cmp "$WORK/whole/results.csv" "$WORK/int/results.csv" || fail "results after SIGINT and --resume differ"
+    pass "kill -9 after $before of 16 cases, --resume: identical results.csv, none run twice ($lost running attempts lost and rerun); SIGINT: exit 130, attempts recorded lost, --resume identical"
     ;;
   retry)
     absurd_thruster_scenario rk4 "$WORK/absurd.yaml"

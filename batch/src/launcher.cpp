@@ -291,6 +291,7 @@ class Batch {
       }
       if (!stopping_) Fill();
       if (queue_.empty() && running_.empty()) break;
+      if (stopping_ && running_.empty()) break;  // the interrupted cases have ended
       if (!stopping_ && running_.empty() && !queue_.empty()) {
         std::cerr << "edl batch: every host is lost; " << queue_.size()
                   << " cases were not run (edl batch --resume " << o_.out_dir << " when a host is back)\n";
