@@ -20,6 +20,16 @@ target_link_libraries(edl-orchestrator PRIVATE edl_orchestrator)
 
 add_executable(edl edl_main.cpp)
 edl_target_defaults(edl)
+# `edl --version`: git describe of the source tree at configure time, else
+# the project version (a tarball without .git).
+execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE EDL_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE EDL_GIT_RC)
+if(NOT EDL_GIT_RC EQUAL 0 OR EDL_GIT_DESCRIBE STREQUAL "")
+  set(EDL_GIT_DESCRIBE "${PROJECT_VERSION}")
+else()
+  set(EDL_GIT_DESCRIBE "${PROJECT_VERSION} (${EDL_GIT_DESCRIBE})")
+endif()
+target_compile_definitions(edl PRIVATE EDL_VERSION="${EDL_GIT_DESCRIBE}")
 target_link_libraries(edl PRIVATE edl_orchestrator edl_batch)
 
 # The scenario check links no DDS: its test validates the shipped scenarios,

@@ -563,6 +563,8 @@ int RunScenario(const RunArgs& a) {
 
 int main(int argc, char** argv) {
   CLI::App app{"edl: distributed Entry, Descent and Landing simulator"};
+  // The build's version: `git describe` when it was configured (EDL_VERSION).
+  app.set_version_flag("--version", std::string("edl ") + EDL_VERSION);
   app.require_subcommand(1);
   RunArgs ra;
   auto* run = app.add_subcommand("run", "run a scenario");
@@ -656,7 +658,7 @@ int main(int argc, char** argv) {
     auto doc = edl::config::LoadFile(vscenario);
     edl::config::ApplyOverrides(doc, voverrides);
     const auto p = edl::orch::ValidateScenario(doc);
-    std::cout << vscenario << ": ok (" << p.name << ", " << p.bodies.size() << " bodies)\n";
+    std::cout << vscenario << ": ok (" << p.name << ", " << p.bodies.size() << (p.bodies.size() == 1 ? " body)\n" : " bodies)\n");
     return 0;
   } catch (const edl::config::ConfigError& e) {
     std::cerr << "edl: invalid scenario: " << e.what() << "\n";
