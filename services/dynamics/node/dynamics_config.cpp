@@ -39,8 +39,40 @@ Mat3 InertiaOf(const config::Node& b) {
   return I;
 }
 
+// The keys of each form, for the error that names both when a state mixes them.
+constexpr const char* kEntryForm =
+    "the entry form: radius_km, lat_deg, lon_deg with speed_mps, fpa_deg, azimuth_deg (inertial) or "
+    "relative: {speed_mps, fpa_deg, azimuth_deg} (relative to the rotating planet)";
+constexpr const char* kGeodeticForm =
+    "the geodetic form: lat_deg, lon_deg, alt_m with v_ned_mps: [north, east, down] or "
+    "relative: {speed_mps, fpa_deg, azimuth_deg} (both relative to the rotating planet)";
+
+// relative: {speed_mps, fpa_deg, azimuth_deg}: speed [m/s], flight-path angle
+// and azimuth [rad] of the velocity relative to the planet.
+void ParseRelative(const config::Node& s, double& speed, double& fpa, double& azimuth) {
+  const config::Node r = s.Child("relative");
+  speed = r.Number("speed_mps", config::kNonNegative);
+  fpa = r.Number("fpa_deg", {-90.0, 90.0}) * kDegToRad;
+  azimuth = r.Number("azimuth_deg", {-360.0, 360.0}) * kDegToRad;
+  r.Finish();
+}
+
 InitialState ParseInitialState(const config::Node& s, const PlanetParams& planet) {
   InitialState in;
+  // Keys of the other form: one error naming both forms (an "unknown key"
+  // alone would not say that there are two).
+  if (s.Has("radius_km")) {
+    for (const char* k : {"alt_m", "v_ned_mps"}) {
+      if (s.Has(k)) s.FailKey(k, std::string("belongs to the geodetic form, but radius_km gives the entry form; an initial state is either ") + kEntryForm + ", or " + kGeodeticForm);
+    }
+  } else {
+    for (const char* k : {"speed_mps", "fpa_deg", "azimuth_deg"}) {
+      if (s.Has(k)) s.FailKey(k, std::string("belongs to the entry form, which needs radius_km; an initial state is either ") + kEntryForm + ", or " + kGeodeticForm);
+    }
+  }
+  if (s.Has("relative") && (s.Has("speed_mps") || s.Has("v_ned_mps"))) {
+    s.FailKey("relative", std::string("gives the velocity a second time (with ") + (s.Has("speed_mps") ? "speed_mps" : "v_ned_mps") + "): give one of them");
+  }
   if (s.Has("radius_km")) {
     in.form = InitialState::Form::kEntry;
     in.radius = s.Number("radius_km", config::kPositive) * 1e3;
@@ -58,15 +90,26 @@ InitialState ParseInitialState(const config::Node& s, const PlanetParams& planet
       s.FailKey("radius_km", os.str());
     }
     in.lon = s.Number("lon_deg", {-360.0, 360.0}) * kDegToRad;
-    in.speed = s.Number("speed_mps", config::kNonNegative);
-    in.fpa = s.Number("fpa_deg", {-90.0, 90.0}) * kDegToRad;
-    in.azimuth = s.Number("azimuth_deg", {-360.0, 360.0}) * kDegToRad;
+    if (s.Has("relative")) {
+      in.relative = true;
+      ParseRelative(s, in.speed, in.fpa, in.azimuth);
+    } else {
+      in.speed = s.Number("speed_mps", config::kNonNegative);
+      in.fpa = s.Number("fpa_deg", {-90.0, 90.0}) * kDegToRad;
+      in.azimuth = s.Number("azimuth_deg", {-360.0, 360.0}) * kDegToRad;
+    }
   } else {
     in.form = InitialState::Form::kGeodetic;
     in.lat = s.Number("lat_deg", {-90.0, 90.0}) * kDegToRad;
     in.lon = s.Number("lon_deg", {-360.0, 360.0}) * kDegToRad;
     in.alt = s.Number("alt_m", {-planet.SurfaceRadius() * 0.5, 1e9});
-    in.v_ned = Vec3Of(s, "v_ned_mps", Vec3::Zero());
+    if (s.Has("relative")) {
+      double v = 0, fpa = 0, az = 0;
+      ParseRelative(s, v, fpa, az);
+      in.v_ned = Vec3(v * std::cos(fpa) * std::cos(az), v * std::cos(fpa) * std::sin(az), -v * std::sin(fpa));
+    } else {
+      in.v_ned = Vec3Of(s, "v_ned_mps", Vec3::Zero());
+    }
   }
   const std::string att = s.OneOf("attitude", {"euler", "wind"}, "euler");
   in.attitude = att == "wind" ? InitialState::Attitude::kWind : InitialState::Attitude::kEuler;
@@ -296,8 +339,14 @@ RigidState InitialRigidState(const InitialState& s, const PlanetParams& planet) 
     R_PL = RotationPL(s.lat, s.lon);
     const Vec3 v_L(s.speed * std::cos(s.fpa) * std::cos(s.azimuth), s.speed * std::cos(s.fpa) * std::sin(s.azimuth),
                    -s.speed * std::sin(s.fpa));
-    st.v_NB_N = R_PL * v_L;
-    v_P_rel = st.v_NB_N - w_N.cross(p_P);
+    if (s.relative) {
+      // Relative to the rotating planet: inertial = relative + w x r.
+      v_P_rel = R_PL * v_L;
+      st.v_NB_N = v_P_rel + w_N.cross(p_P);
+    } else {
+      st.v_NB_N = R_PL * v_L;
+      v_P_rel = st.v_NB_N - w_N.cross(p_P);
+    }
   } else {
     if (planet.shape == PlanetParams::Shape::kSphere) {
       p_P = FromSpherical(s.lat, s.lon, planet.reference_radius + s.alt);

@@ -38,9 +38,12 @@ struct InitialState {
   // kEntry: inertial entry-interface description (N and P coincide at t = 0).
   double radius{0};       // [m] from the planet centre
   double lat{0}, lon{0};  // [rad] areocentric (kEntry) or geodetic (kGeodetic), planet-fixed
-  double speed{0};        // [m/s] inertial
-  double fpa{0};          // [rad] inertial flight-path angle
-  double azimuth{0};      // [rad] inertial azimuth, clockwise from north
+  double speed{0};        // [m/s] inertial (or planet-relative with `relative`)
+  double fpa{0};          // [rad] inertial flight-path angle (or planet-relative)
+  double azimuth{0};      // [rad] inertial azimuth, clockwise from north (or planet-relative)
+  // kEntry: speed, fpa and azimuth are relative to the rotating planet (the
+  // `relative:` block): the inertial velocity is that plus w x r.
+  bool relative{false};
   // kGeodetic: height and planet-relative velocity in local NED.
   double alt{0};                 // [m]
   Vec3 v_ned{Vec3::Zero()};      // [m/s]

@@ -649,3 +649,86 @@ TEST(DynamicsConfigOffNominal, NoBodies) {
 
 }  // namespace
 }  // namespace edl::dyn
+
+namespace edl::dyn {
+namespace {
+
+// Issue 18: the planet-relative entry form, `relative: {speed_mps, fpa_deg,
+// azimuth_deg}`, with the inertial velocity = relative + w x r.
+std::string EntryState(const std::string& velocity, double lat = 0, double lon = 0, double radius_km = 3522.2) {
+  char pos[160];
+  std::snprintf(pos, sizeof pos, "        radius_km: %.17g\n        lat_deg: %.17g\n        lon_deg: %.17g\n", radius_km,
+                lat, lon);
+  return Replace(kBase, "        lat_deg: 10\n        lon_deg: 20\n        alt_m: 50000\n        v_ned_mps: [100, 50, 10]\n",
+                 std::string(pos) + velocity);
+}
+
+TEST(DynamicsConfigNominal, RelativeEntryEastAtTheEquatorAddsTheSurfaceSpeed) {
+  // Mars rotation 7.088218e-5 rad/s; at the equator w x r points east with |w| r.
+  const double w = 7.088218e-5, r = 3522.2e3, v = 5000.0;
+  const auto s = InitialBodyStates(Parse(EntryState("        relative: {speed_mps: 5000, fpa_deg: 0, azimuth_deg: 90}\n")), "run");
+  // lat 0, lon 0: north = +z, east = +y, down = -x of N.
+  EXPECT_NEAR(s[0].v_NB_N()[0], 0.0, 1e-9);
+  EXPECT_NEAR(s[0].v_NB_N()[1], v + w * r, 1e-9);
+  EXPECT_NEAR(s[0].v_NB_N()[2], 0.0, 1e-9);
+  EXPECT_NEAR(s[0].v_PB_L()[1], v, 1e-9);  // relative NED: east
+  // The inertial form with the same numbers is w r slower relative to the planet.
+  const auto i = InitialBodyStates(Parse(EntryState("        speed_mps: 5000\n        fpa_deg: 0\n        azimuth_deg: 90\n")), "run");
+  EXPECT_NEAR(i[0].v_NB_N()[1], v, 1e-9);
+  EXPECT_NEAR(i[0].v_PB_L()[1], v - w * r, 1e-9);
+}
+
+TEST(DynamicsConfigNominal, RelativeAndInertialEntryFormsRoundTrip) {
+  // Relative (speed, fpa, azimuth) -> state; its inertial velocity in local
+  // NED is the relative one plus (0, w r cos lat, 0) (sphere, areocentric
+  // latitude); those inertial speed, fpa and azimuth in the inertial form
+  // give the same state.
+  const double w = 7.088218e-5, r = 3522.2e3, lat = 22.6303, lon = 338.1691;
+  const double cases[][3] = {{7479.0, -13.65, 255.0}, {5000, 10, 0}, {300, -89, 45}, {7000, 0, 180}};
+  for (const auto& c : cases) {
+    char rel[160];
+    std::snprintf(rel, sizeof rel, "        relative: {speed_mps: %.17g, fpa_deg: %.17g, azimuth_deg: %.17g}\n", c[0], c[1],
+                  c[2]);
+    const auto s = InitialBodyStates(Parse(EntryState(rel, lat, lon)), "run");
+    const double d = kDegToRad;
+    const double vn = c[0] * std::cos(c[1] * d) * std::cos(c[2] * d);
+    const double ve = c[0] * std::cos(c[1] * d) * std::sin(c[2] * d) + w * r * std::cos(lat * d);
+    const double vd = -c[0] * std::sin(c[1] * d);
+    const double speed = std::sqrt(vn * vn + ve * ve + vd * vd);
+    char in[200];
+    std::snprintf(in, sizeof in, "        speed_mps: %.17g\n        fpa_deg: %.17g\n        azimuth_deg: %.17g\n", speed,
+                  std::asin(-vd / speed) / d, std::atan2(ve, vn) / d);
+    const auto t = InitialBodyStates(Parse(EntryState(in, lat, lon)), "run");
+    EXPECT_LT((V(s[0].v_NB_N()) - V(t[0].v_NB_N())).norm(), 1e-8) << c[0] << " " << c[1] << " " << c[2];
+    EXPECT_LT((V(s[0].p_NB_N()) - V(t[0].p_NB_N())).norm(), 1e-6);
+    // And the relative velocity the state reports is the one given.
+    EXPECT_NEAR(s[0].v_PB_L()[0], vn, 1e-8);
+    EXPECT_NEAR(s[0].v_PB_L()[2], vd, 1e-8);
+  }
+}
+
+TEST(DynamicsConfigNominal, RelativeGeodeticFormIsVNed) {
+  const std::string g = Replace(kBase, "        v_ned_mps: [100, 50, 10]\n",
+                                "        relative: {speed_mps: 200, fpa_deg: -30, azimuth_deg: 60}\n");
+  const auto s = InitialBodyStates(Parse(g), "run");
+  const double d = kDegToRad;
+  EXPECT_NEAR(s[0].v_PB_L()[0], 200 * std::cos(30 * d) * std::cos(60 * d), 1e-9);
+  EXPECT_NEAR(s[0].v_PB_L()[1], 200 * std::cos(30 * d) * std::sin(60 * d), 1e-9);
+  EXPECT_NEAR(s[0].v_PB_L()[2], 200 * std::sin(30 * d), 1e-9);
+}
+
+TEST(DynamicsConfigOffNominal, MixedInitialStateFormsNameBothForms) {
+  const std::string mixed = Replace(kBase, "        alt_m: 50000\n", "        alt_m: 50000\n        speed_mps: 5000\n");
+  ExpectError(mixed, LineOf(mixed, "speed_mps: 5000"), "vehicle.bodies[0].initial_state.speed_mps",
+              "belongs to the entry form, which needs radius_km; an initial state is either the entry form");
+  const std::string both = EntryState("        speed_mps: 1\n        fpa_deg: 0\n        azimuth_deg: 0\n        alt_m: 3\n");
+  ExpectError(both, LineOf(both, "alt_m: 3"), "vehicle.bodies[0].initial_state.alt_m", "belongs to the geodetic form");
+  const std::string twice = Replace(kBase, "        v_ned_mps: [100, 50, 10]\n",
+                                    "        v_ned_mps: [100, 50, 10]\n        relative: {speed_mps: 1, fpa_deg: 0, azimuth_deg: 0}\n");
+  ExpectError(twice, LineOf(twice, "relative:"), "vehicle.bodies[0].initial_state.relative", "gives the velocity a second time");
+  const std::string bad = EntryState("        relative: {speed_mps: 1, fpa_deg: 0, azimth_deg: 0}\n");
+  ExpectError(bad, LineOf(bad, "relative:"), "vehicle.bodies[0].initial_state.relative", "azimuth_deg");
+}
+
+}  // namespace
+}  // namespace edl::dyn
