@@ -34,9 +34,10 @@ trap 'cleanup $?' EXIT
 short=(--set end.on=time --set end.time_s=40)
 long=(--set end.on=time --set end.time_s=200 --rate 10)
 
-# wait_rows DIR N: until DIR's entry_vehicle telemetry has N rows (60 s at most).
+# wait_rows DIR N: until DIR's entry_vehicle telemetry has N rows (60 s at
+# most, times EDL_TIME_SCALE under a sanitizer: tools/sanitize.sh sets 4).
 wait_rows() {
-  for _ in $(seq 1 600); do
+  for _ in $(seq 1 $((600 * ${EDL_TIME_SCALE:-1}))); do
     [[ -f "$1/telemetry/entry_vehicle.csv" ]] && (( $(wc -l < "$1/telemetry/entry_vehicle.csv") > $2 )) && return 0
     sleep 0.1
   done
