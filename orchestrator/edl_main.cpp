@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <chrono>
@@ -41,8 +42,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;
-void OnSignal(int) { g_interrupted = 1; }
+// Set by SIGINT/SIGTERM; read by the supervising loop and, in a
+// single-process run, by the watcher thread: an atomic, not a volatile
+// sig_atomic_t (which orders nothing between threads: TSan found the race in
+// batch_retry). Lock-free, so safe in a signal handler.
+std::atomic<int> g_interrupted{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+void OnSignal(int) { g_interrupted.store(1, std::memory_order_relaxed); }
 
 
 std::string UtcStamp() {
