@@ -522,8 +522,6 @@ class Batch {
         // A grace for the exit file of a task that just completed.
         if (!sr.task_gone_at) sr.task_gone_at = now;
         if (now - *sr.task_gone_at < std::chrono::seconds(3)) continue;
-        Running r = sr.r;
-        r.timeout_reason.clear();
         slurm_task_state_[index] = s == states.end() ? "unknown to squeue" : s->second;
         lost.push_back(index);
       }

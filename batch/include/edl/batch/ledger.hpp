@@ -65,10 +65,9 @@ class Ledger {
   std::string CampaignPath() const;
   std::vector<CaseRow> Cases() const;
 
-  // Attempts left 'running' by an earlier `edl batch` (killed): each is
-  // ended as 'lost' (not counted) and its case made pending again, unless
-  // `adopt` says the attempt's run finished and hands back its end.
-  // Returns the number reconciled.
+  // Attempts left 'running' by an earlier `edl batch` (killed). --resume
+  // ends the local ones as 'lost' (not counted) and follows the Slurm ones
+  // again (launcher.cpp).
   struct Running {
     std::size_t index;
     int attempt;
